@@ -1,0 +1,237 @@
+"""Design, environment and use parameters (thesis Tables I and II).
+
+Every field is named after its thesis symbol and is in SI units. `Parameters` is frozen and validated
+on construction; `Parameters.table_ii()` is the thesis's default chair. The order of `P_NAMES` is the
+layout of the parameter vector ``p`` that every CasADi Function and the generated C take as input
+(documented once, in docs/conventions.md, and in the generated header).
+"""
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import os
+import tempfile
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+INF = math.inf
+HALF_PI = math.pi / 2
+
+
+class ParameterError(ValueError):
+    """A parameter value, name or file that is refused; the message names parameter, value and range."""
+
+
+def _p(default, unit, group, symbol, lo=-INF, hi=INF, lo_open=False, hi_open=False, doc=""):
+    return field(default=default, metadata=dict(unit=unit, group=group, symbol=symbol, lo=lo, hi=hi,
+                                                lo_open=lo_open, hi_open=hi_open, doc=doc))
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """All numbers of the model. Defaults are the thesis's Table II (castor on a hard floor, Table I)."""
+
+    # --- design parameters (Table II) ---------------------------------------------------------
+    r_w: float = _p(0.095, "m", "design", "r_w", 0, lo_open=True, doc="castor wheel radius")
+    r_r: float = _p(0.28, "m", "design", "r_r", 0, lo_open=True, doc="rear wheel radius")
+    L_ex: float = _p(0.05, "m", "design", "L_ex", doc="castor trail (wheel centre behind F along -r_1)")
+    L_ey: float = _p(0.0, "m", "design", "L_ey", doc="lateral castor trail")
+    L_df: float = _p(0.175, "m", "design", "L_df", 0, lo_open=True, doc="swivel axis (stem) length D to F")
+    sigma: float = _p(0.0, "rad", "design", "sigma", -HALF_PI, HALF_PI, True, True,
+                      doc="wheel bank angle, rotation of the spin axis about r_1")
+    phi_x: float = _p(0.0, "rad", "design", "phi_x", -HALF_PI, HALF_PI, True, True, doc="cant angle")
+    phi_y: float = _p(0.0, "rad", "design", "phi_y", -HALF_PI, HALF_PI, True, True, doc="rake angle")
+    a_f1: float = _p(0.44, "m", "design", "a_f1", doc="b_1 position of castor connection D from B")
+    b_f1: float = _p(0.0, "m", "design", "b_f1", doc="b_2 position of castor connection D from B")
+    b_r1: float = _p(0.28, "m", "design", "b_r1", 0, lo_open=True,
+                     doc="b_2 position of the right rear wheel (b_r2 = -b_r1)")
+    a_P: float = _p(-0.1, "m", "design", "a_P", doc="b_1 position of push point P")
+    m_wc: float = _p(1000 / 9.81, "kg", "design", "m_wc", 0, lo_open=True,
+                     doc="mass of wheelchair and occupant")
+    I_B3_G: float = _p(6.0, "kg m^2", "design", "I_{B3,G}", 0,
+                       doc="yaw inertia of chair and occupant about G (not in Table II; only the "
+                           "free-input mode depends on it)")
+    m_w: float = _p(0.0, "kg", "design", "m_w", 0, doc="castor wheel mass")
+    m_f: float = _p(0.0, "kg", "design", "m_f", 0, doc="castor fork mass (centre of mass at F)")
+    I_w_s: float = _p(0.0, "kg m^2", "design", "I_w,s", 0, doc="wheel inertia about its spin axis s")
+    I_w_d: float = _p(0.0, "kg m^2", "design", "I_w,d", 0, doc="wheel inertia about a diameter")
+    I_f1: float = _p(0.0, "kg m^2", "design", "I_f,1", 0, doc="fork inertia about f_1 through F")
+    I_f2: float = _p(0.0, "kg m^2", "design", "I_f,2", 0, doc="fork inertia about f_2 through F")
+    I_f3: float = _p(0.0, "kg m^2", "design", "I_f,3", 0, doc="fork inertia about f_3 through F")
+    # --- environment parameters (Tables I and II) ---------------------------------------------
+    f_rf: float = _p(0.02, "-", "environment", "f_{r,f}", 0, doc="castor rolling resistance coefficient")
+    f_rr: float = _p(0.005, "-", "environment", "f_{r,r}", 0, doc="rear wheel rolling resistance coefficient")
+    g: float = _p(9.81, "m/s^2", "environment", "g", 0, lo_open=True, doc="gravity")
+    # --- use variables (Table II) -------------------------------------------------------------
+    v_wc: float = _p(0.8, "m/s", "use", "v_wc", doc="forward velocity of B (negative: reverse)")
+    r_turn: float = _p(1000.0, "m", "use", "r_turn", doc="turn radius from B, positive for right turns")
+    P_f: float = _p(1 / 3, "-", "use", "P_f", 0, 1, doc="fraction of the weight on the castor")
+    b_P: float = _p(0.283, "m", "use", "b_P", doc="b_2 position of push point P")
+    F_P: float = _p(0.0, "N", "use", "F_P", doc="applied push force along b_1 (free-input mode only)")
+    M_P: float = _p(0.0, "N m", "use", "M_P", doc="applied free moment about b_3 (free-input mode only)")
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            _check(f, getattr(self, f.name))
+        if self.r_turn == 0:
+            raise ParameterError("r_turn = 0 m is not allowed: use a non-zero turn radius "
+                                 "(or a curvature kappa = 1/r_turn, where kappa = 0 is a straight line)")
+
+    # --- derived quantities -------------------------------------------------------------------
+    @property
+    def a_G(self) -> float:
+        """Eq. 8: a_G = a_f1 P_f."""
+        return self.a_f1 * self.P_f
+
+    @property
+    def P_r(self) -> float:
+        return 1.0 - self.P_f
+
+    @property
+    def kappa(self) -> float:
+        """Curvature 1/r_turn (1/m), positive for right turns."""
+        return 1.0 / self.r_turn
+
+    # --- construction -------------------------------------------------------------------------
+    @classmethod
+    def table_ii(cls, surface: str = "hard", **changes) -> "Parameters":
+        """The thesis's default chair (Table II) on a named surface (Table I), with optional changes."""
+        return cls().on(surface).with_(**changes)
+
+    def with_(self, **changes) -> "Parameters":
+        """A validated copy with some fields changed; an unknown name is refused with best matches."""
+        for name in changes:
+            _check_name(name)
+        return dataclasses.replace(self, **{k: _as_float(k, v) for k, v in changes.items()})
+
+    def on(self, surface: str) -> "Parameters":
+        """A copy with the rolling-resistance coefficients of a named floor surface (Table I)."""
+        return self.with_(**SURFACES[_surface_name(surface)])
+
+    def to_vector(self) -> np.ndarray:
+        """The parameter vector p in the order of P_NAMES (r_turn is stored as kappa = 1/r_turn)."""
+        return np.array([self.kappa if n == "kappa" else getattr(self, n) for n in P_NAMES], float)
+
+    def as_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    # --- TOML ---------------------------------------------------------------------------------
+    @classmethod
+    def from_toml(cls, path) -> "Parameters":
+        """Load a design. Sections [design], [environment], [use] (or top-level keys); an optional
+        top-level ``surface = "hard" | "carpet"`` is applied first and explicit f_rf/f_rr override it."""
+        path = Path(path)
+        try:
+            data = tomllib.loads(path.read_text())
+        except tomllib.TOMLDecodeError as exc:
+            raise ParameterError(f"{path}: not valid TOML: {exc}") from None
+        return cls.from_mapping(data, source=str(path))
+
+    @classmethod
+    def from_mapping(cls, data: dict, source: str = "mapping") -> "Parameters":
+        flat = {}
+        surface = data.get("surface", "hard")
+        for key, value in data.items():
+            if key == "surface":
+                continue
+            if isinstance(value, dict):
+                if key not in GROUPS:
+                    raise ParameterError(f"{source}: unknown section [{key}]; allowed: {', '.join(GROUPS)}")
+                for name, v in value.items():
+                    _check_name(name, source)
+                    if _META[name]["group"] != key:
+                        raise ParameterError(f"{source}: parameter {name} belongs in section "
+                                             f"[{_META[name]['group']}], not [{key}]")
+                    flat[name] = v
+            else:
+                _check_name(key, source)
+                flat[key] = value
+        return cls().on(surface).with_(**flat)
+
+    def to_toml(self) -> str:
+        lines = ["# castor_casadi design (SI units; thesis symbols, see docs/conventions.md)"]
+        for group in GROUPS:
+            lines.append(f"\n[{group}]")
+            for f in dataclasses.fields(self):
+                if f.metadata["group"] == group:
+                    lines.append(f"{f.name} = {getattr(self, f.name)!r}  # {f.metadata['unit']}")
+        return "\n".join(lines) + "\n"
+
+    def save_toml(self, path) -> None:
+        write_atomic(path, self.to_toml())
+
+
+GROUPS = ("design", "environment", "use")
+_META = {f.name: f.metadata for f in dataclasses.fields(Parameters)}
+FIELD_NAMES = tuple(_META)
+
+#: Layout of the parameter vector p (every Function, the generated C). r_turn enters as kappa.
+P_NAMES = tuple("kappa" if n == "r_turn" else n for n in FIELD_NAMES)
+P_INDEX = {n: i for i, n in enumerate(P_NAMES)}
+N_P = len(P_NAMES)
+
+#: Table I: rolling-resistance coefficients (castor 10 cm standard, rear 28 cm pneumatic).
+SURFACES = {"hard": dict(f_rf=0.02, f_rr=0.005), "carpet": dict(f_rf=0.035, f_rr=0.015)}
+
+
+def unit(name: str) -> str:
+    return "1/m" if name == "kappa" else _META[name]["unit"]
+
+
+def _surface_name(surface: str) -> str:
+    if surface not in SURFACES:
+        raise ParameterError(f"surface = {surface!r} is unknown; allowed: {', '.join(SURFACES)}")
+    return surface
+
+
+def _check_name(name: str, source: str = "") -> None:
+    if name not in _META:
+        hint = difflib.get_close_matches(name, FIELD_NAMES, n=3)
+        where = f"{source}: " if source else ""
+        raise ParameterError(f"{where}unknown parameter {name!r}"
+                             + (f"; did you mean {', '.join(hint)}?" if hint else
+                                f"; known parameters: {', '.join(FIELD_NAMES)}"))
+
+
+def _as_float(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        m = _META[name]
+        raise ParameterError(f"{name} = {value!r} is not a number: give a plain number in "
+                             f"{m['unit']} (SI, no unit text)")
+    return float(value)
+
+
+def _range_text(m) -> str:
+    lo = "(" if m["lo_open"] else "["
+    hi = ")" if m["hi_open"] else "]"
+    fmt = lambda x: "inf" if x == INF else "-inf" if x == -INF else f"{x:g}"
+    return f"{lo}{fmt(m['lo'])}, {fmt(m['hi'])}{hi}"
+
+
+def _check(f, value) -> None:
+    m = f.metadata
+    value = _as_float(f.name, value)
+    ok = math.isfinite(value)
+    ok = ok and (value > m["lo"] if m["lo_open"] else value >= m["lo"])
+    ok = ok and (value < m["hi"] if m["hi_open"] else value <= m["hi"])
+    if not ok:
+        raise ParameterError(f"{f.name} = {value!r} {m['unit']} is outside the allowed range "
+                             f"{_range_text(m)} (finite; {m['doc']})")
+
+
+def write_atomic(path, text: str) -> None:
+    """Write a whole file or nothing: a temporary file in the same folder, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

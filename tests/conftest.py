@@ -1,0 +1,26 @@
+import numpy as np
+import pytest
+
+from castor_casadi.parameters import Parameters
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261213)
+
+
+def random_design(rng, masses=True, **fixed) -> Parameters:
+    """A random admissible design (angles within ±0.2 rad), optionally with castor masses and inertias."""
+    values = dict(
+        phi_x=rng.uniform(-0.2, 0.2), phi_y=rng.uniform(-0.2, 0.2), sigma=rng.uniform(-0.2, 0.2),
+        L_ex=rng.uniform(0.03, 0.08), L_ey=rng.uniform(-0.02, 0.02), L_df=rng.uniform(0.1, 0.25),
+        r_w=rng.uniform(0.05, 0.12), a_f1=rng.uniform(0.3, 0.6), b_f1=rng.uniform(-0.05, 0.05),
+        P_f=rng.uniform(0.1, 0.6), v_wc=rng.choice([-1, 1]) * rng.uniform(0.3, 1.2),
+        r_turn=rng.choice([-1, 1]) * rng.uniform(1.0, 20.0), F_P=rng.uniform(-20, 20),
+        M_P=rng.uniform(-5, 5), I_B3_G=rng.uniform(2, 10))
+    if masses:
+        values.update(m_w=rng.uniform(0.2, 2), m_f=rng.uniform(0.2, 2), I_w_s=rng.uniform(1e-3, 1e-2),
+                      I_w_d=rng.uniform(5e-4, 5e-3), I_f1=rng.uniform(1e-4, 5e-3),
+                      I_f2=rng.uniform(1e-4, 5e-3), I_f3=rng.uniform(1e-4, 5e-3))
+    values.update(fixed)
+    return Parameters.table_ii(**values)

@@ -1,0 +1,168 @@
+"""Integration of the equations of motion (Section IV-D, Eq. 51) with CasADi's CVODES.
+
+The state is Y = (q, qd) (Eq. 49). The initial state is projected onto the constraint manifold by
+iterated Gauss-Newton (Appendix F.E, A.157 for positions, A.160 for velocities) and re-projected
+whenever the constraint violation exceeds ``drift_tol``. The run stops when |delta_dot| < ``delta_dot_tol``
+(the protocol's steady state, Section V-A: 0.01 rad/s) or at ``t_end``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .kinematics import N_Q, Q_INDEX, Q_NAMES
+from .model import model
+from .parameters import Parameters
+from .progress import Progress
+
+
+class ProjectionError(RuntimeError):
+    """The Gauss-Newton projection onto the constraints did not converge; the message has the residual."""
+
+
+@dataclass
+class SimulationResult:
+    """Time history at the output times; rows of q, qd, lam are time points."""
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    lam: np.ndarray
+    reactions: np.ndarray          # columns F_t, F_P, M'_P (Eqs. 54-56)
+    constraint_names: tuple
+    caregiver: str
+    reached_steady: bool
+    projections: int
+    max_violation: float
+    energy: np.ndarray = field(default=None)
+
+    @property
+    def final(self) -> dict:
+        """Final values of the quantities the thesis reports."""
+        F_t, F_P, M_prime_P = self.reactions[-1]
+        return {"t": self.t[-1], "delta": self.q[-1, Q_INDEX["delta"]], "z_D": self.q[-1, Q_INDEX["z_D"]],
+                "delta_dot": self.qd[-1, Q_INDEX["delta"]], "F_t": F_t, "F_P": F_P, "M_prime_P": M_prime_P,
+                "M_minus_P": -M_prime_P, "reached_steady": self.reached_steady}
+
+    def columns(self) -> tuple[list, np.ndarray]:
+        """CSV header (name [unit]) and data."""
+        units = {"x_B": "m", "y_B": "m", "zeta_z": "rad", "theta": "rad", "delta": "rad", "z_D": "m"}
+        head = ["t [s]"] + [f"{n} [{units[n]}]" for n in Q_NAMES]
+        head += [f"{n}_dot [{units[n]}/s]" for n in Q_NAMES]
+        head += [f"lambda_{c} [SI]" for c in self.constraint_names]
+        head += ["F_t [N]", "F_P [N]", "M_prime_P [N m]"]
+        if self.energy is not None:
+            head += ["E [J]"]
+        data = [self.t[:, None], self.q, self.qd, self.lam, self.reactions]
+        if self.energy is not None:
+            data.append(self.energy[:, None])
+        return head, np.hstack(data)
+
+
+class Simulator:
+    """Integrator and projections for one model variant; reusable across parameter sets."""
+
+    def __init__(self, caregiver="constraint", rolling="exact", method="tmt", rtol=1e-10, atol=1e-12):
+        self.m = m = model(caregiver, rolling, method)
+        self.caregiver = caregiver
+        Y, p, dt = ca.SX.sym("Y", 2 * N_Q), ca.SX.sym("p", m.p.numel()), ca.SX.sym("dt")
+        qdd, _ = m["rhs"](Y[:N_Q], Y[N_Q:], p)
+        # time is scaled to [0, 1] so that one integrator serves every output interval length
+        dae = {"x": Y, "p": ca.vertcat(p, dt), "ode": dt * ca.vertcat(Y[N_Q:], qdd)}
+        self.integrator = ca.integrator("castor_ode", "cvodes", dae, 0.0, 1.0,
+                                        {"reltol": rtol, "abstol": atol, "max_num_steps": 100000})
+
+    # --- Appendix F.E --------------------------------------------------------------------------
+    def violation(self, q, qd, p) -> float:
+        C = self.m["C"](q, qd, p).full().ravel()
+        C_q = self.m["C_q"](q, p).full()
+        return max(abs(C[0]), np.abs(C_q[0] @ qd).max(), np.abs(C[1:]).max())
+
+    def project(self, q, qd, p, tol=1e-13, max_iter=50):
+        """A.157 iterated on the holonomic constraint, then A.160 on the velocities."""
+        q, qd = np.array(q, float), np.array(qd, float)
+        for _ in range(max_iter):
+            c = self.m["C"](q, qd, p).full().ravel()[0]
+            g = self.m["C_q"](q, p).full()[0]
+            if abs(c) <= tol:
+                break
+            q = q - g * c / (g @ g)
+        else:
+            raise ProjectionError(f"position projection did not converge: |C_normal| = {abs(c):.3e} m")
+        C_q = self.m["C_q"](q, p).full()
+        Cdot = np.concatenate([[C_q[0] @ qd], self.m["C"](q, qd, p).full().ravel()[1:]])
+        qd = qd - C_q.T @ np.linalg.solve(C_q @ C_q.T, Cdot)
+        return q, qd
+
+    def initial_state(self, params: Parameters, q0=None, qd0=None):
+        """Table II initial values: everything zero but z_D = -r_w - L_df; velocities from the constraints
+        (in the free-input mode the initial velocity guess is v_wc forward and v_wc/r_turn yaw)."""
+        q = np.zeros(N_Q) if q0 is None else np.array(q0, float)
+        if q0 is None:
+            q[Q_INDEX["z_D"]] = -params.r_w - params.L_df
+        if qd0 is None:
+            qd = np.zeros(N_Q)
+            qd[Q_INDEX["x_B"]] = params.v_wc
+            qd[Q_INDEX["zeta_z"]] = params.v_wc * params.kappa
+            qd[Q_INDEX["theta"]] = params.v_wc / params.r_w
+        else:
+            qd = np.array(qd0, float)
+        return self.project(q, qd, params.to_vector())
+
+    # --- Section IV-D ---------------------------------------------------------------------------
+    def run(self, params: Parameters, t_end=5.0, dt_out=0.01, delta_dot_tol=0.01, stop_at_steady=True,
+            drift_tol=1e-9, q0=None, qd0=None, record_energy=False, progress=False) -> SimulationResult:
+        p = params.to_vector()
+        q, qd = self.initial_state(params, q0, qd0)
+        ts, Ys, lams, reacts, energies = [], [], [], [], []
+        projections, max_violation, t, reached = 0, 0.0, 0.0, False
+
+        def record(q, qd):
+            _, lam = self.m["rhs"](q, qd, p)
+            ts.append(t)
+            Ys.append(np.concatenate([q, qd]))
+            lams.append(lam.full().ravel())
+            reacts.append(self.m["reactions"](q, qd, p).full().ravel())
+            if record_energy:
+                T, V = self.m["energy"](q, qd, p)
+                energies.append(float(T) + float(V))
+
+        record(q, qd)
+        n_steps = int(np.ceil(t_end / dt_out - 1e-9))
+        with Progress("simulate", enabled=progress) as bar:
+            for i in range(n_steps):
+                h = min(dt_out, t_end - t)
+                Y = self.integrator(x0=np.concatenate([q, qd]), p=np.concatenate([p, [h]]))["xf"].full().ravel()
+                q, qd, t = Y[:N_Q], Y[N_Q:], t + h
+                v = self.violation(q, qd, p)
+                max_violation = max(max_violation, v)
+                if v > drift_tol:
+                    q, qd = self.project(q, qd, p)
+                    projections += 1
+                record(q, qd)
+                bar.update((i + 1) / n_steps, f"t = {t:.2f} s, delta_dot = {qd[Q_INDEX['delta']]:+.2e} rad/s")
+                if stop_at_steady and abs(qd[Q_INDEX["delta"]]) < delta_dot_tol:
+                    reached = True
+                    break
+        Y = np.array(Ys)
+        return SimulationResult(t=np.array(ts), q=Y[:, :N_Q], qd=Y[:, N_Q:], lam=np.array(lams),
+                                reactions=np.array(reacts), constraint_names=self.m.constraint_names,
+                                caregiver=self.caregiver, reached_steady=reached, projections=projections,
+                                max_violation=max_violation,
+                                energy=np.array(energies) if record_energy else None)
+
+
+def simulate(params: Parameters, caregiver="constraint", rolling="exact", **kwargs) -> SimulationResult:
+    """Integrate Eq. 51 for one design (see `Simulator.run` for the options)."""
+    return _simulator(caregiver, rolling).run(params, **kwargs)
+
+
+_SIMULATORS: dict = {}
+
+
+def _simulator(caregiver, rolling) -> Simulator:
+    key = (caregiver, rolling)
+    if key not in _SIMULATORS:
+        _SIMULATORS[key] = Simulator(caregiver, rolling)
+    return _SIMULATORS[key]

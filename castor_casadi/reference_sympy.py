@@ -20,9 +20,15 @@ CasADi Functions ``castor_casadi.model.model(caregiver)[name]``:
     f(q, qd, p)       -> (6, 1)
     C_q(q, p)         -> (n_c, 6)     n_c = 6 ("constraint") or 4 ("free")
     Cqq_qd(q, qd, p)  -> (n_c, 1)
+    C(q, qd, p)       -> (n_c, 1)     constraint residuals (C_h; C_nh), Eqs. 39-44
 
 q, qd are 1-D arrays of length 6 (x_B, y_B, zeta_z, theta, delta, z_D) and p a 1-D array in the order of
-``parameters.P_NAMES``.
+``parameters.P_NAMES``. The build is symbolic differentiation plus ``lambdify(..., cse=True)``, no
+``simplify``; the callables are plain numpy (``numpy.sign`` for the rolling-resistance directions).
+
+Points are written as r_X = (x_B, y_B, 0) + R_NB rho_X with the castor offsets rho_X in B components
+(identical to A.19-A.23, and it keeps the expressions small); body angular velocities are composed from the
+relative rates, which the tests check against A.31-A.34.
 """
 from __future__ import annotations
 
@@ -34,7 +40,7 @@ import sympy as sp
 from .parameters import P_NAMES
 
 CAREGIVER_MODES = ("constraint", "free")
-FUNCTION_NAMES = ("M_bar", "f", "C_q", "Cqq_qd")
+FUNCTION_NAMES = ("M_bar", "f", "C_q", "Cqq_qd", "C")
 
 
 # --- rotations (conventions.md: standard right-handed, columns are the rotated axes) ---------------
@@ -70,8 +76,8 @@ def _body_angular_velocity(R: sp.Matrix, q, qd) -> sp.Matrix:
     return sp.Matrix([(W[2, 1] - W[1, 2]) / 2, (W[0, 2] - W[2, 0]) / 2, (W[1, 0] - W[0, 1]) / 2])
 
 
-class _Derivation:
-    """All symbolic quantities of one caregiver mode."""
+class Derivation:
+    """All symbolic quantities of one caregiver mode (sympy Matrices; symbols ``q``, ``qd``, ``p``)."""
 
     def __init__(self, caregiver: str):
         if caregiver not in CAREGIVER_MODES:
@@ -116,6 +122,8 @@ class _Derivation:
         d3_B = R_BD * e3
         w_F = R_BF.T * (qd[2] * e3 + qd[4] * d3_B)
         w_W = R_FW.T * (w_F - qd[3] * e2)
+        self.R_NF, self.R_NW = R_NB * R_BF, R_NB * R_BF * R_FW
+        self.w_F, self.w_W = w_F, w_W
         v_G, v_F, v_A, v_B = vel(r_G), vel(r_F), vel(r_A), vel(r_B)
         J_F = sp.diag(P["I_f1"], P["I_f2"], P["I_f3"])
         J_W = sp.diag(P["I_w_d"], P["I_w_s"], P["I_w_d"])
@@ -150,12 +158,14 @@ class _Derivation:
         self.f = Q_nc + _jac(sp.Matrix([L]), q).T - _jac(dL_dqd, q) * qdv   # A.133
 
         # Constraints (Eqs. 39-44, A.113-A.114; Eq. 40 as the exact material-point condition)
-        omega_W_N = R_NB * R_BF * R_FW * w_W
+        omega_W_N = self.R_NW * w_W
         v_mat = v_A + omega_W_N.cross(r_C - r_A)
         C_h = sp.Matrix([r_C.dot(n)])
         C_nh = [v_mat.dot(l), vel(r_C).dot(t), v_B.dot(b2)]
         if caregiver == "constraint":
             C_nh += [v_B.dot(b1) - P["v_wc"], qd[2] - P["v_wc"] * P["kappa"]]
+        self.C = C_h.col_join(sp.Matrix(C_nh))
+        self.T, self.V, self.Q_nc = T, V, Q_nc
         self.C_q = _jac(C_h, q).col_join(_jac(sp.Matrix(C_nh), qd))       # A.118
         self.Cqq_qd = _jac(self.C_q * qdv, q) * qdv                      # A.121
 
@@ -171,11 +181,21 @@ def _lambdify(args, expr):
 
 
 @functools.lru_cache(maxsize=None)
+def derivation(caregiver: str = "constraint") -> Derivation:
+    """The symbolic derivation of one caregiver mode, built once per process (about 3-6 s)."""
+    return Derivation(caregiver)
+
+
+@functools.lru_cache(maxsize=None)
 def reference_functions(caregiver: str = "constraint") -> dict:
-    """Numpy callables ``{"M_bar": (q, p), "f": (q, qd, p), "C_q": (q, p), "Cqq_qd": (q, qd, p)}`` for
-    one caregiver mode, with the output shapes of the CasADi Functions (2-D arrays; f and Cqq_qd are
-    columns). Built once per process and mode."""
-    d = _Derivation(caregiver)
+    """Numpy callables for one caregiver mode, built once per process (about 5-10 s):
+
+        {"M_bar": (q, p), "f": (q, qd, p), "C_q": (q, p), "Cqq_qd": (q, qd, p), "C": (q, qd, p)}
+
+    with the output shapes of the CasADi Functions of the same name (2-D arrays; f, Cqq_qd and the
+    constraint residuals C = (C_h; C_nh) are columns)."""
+    d = derivation(caregiver)
     q, qd, p = d.q, d.qd, d.p
     return {"M_bar": _lambdify([q, p], d.M_bar), "f": _lambdify([q, qd, p], d.f),
-            "C_q": _lambdify([q, p], d.C_q), "Cqq_qd": _lambdify([q, qd, p], d.Cqq_qd)}
+            "C_q": _lambdify([q, p], d.C_q), "Cqq_qd": _lambdify([q, qd, p], d.Cqq_qd),
+            "C": _lambdify([q, qd, p], d.C)}

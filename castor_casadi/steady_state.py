@@ -288,8 +288,15 @@ def point_function(geo: str, swivel: str = "multibody") -> ca.Function:
 
 
 @functools.lru_cache(maxsize=None)
-def _mapped(geo: str, swivel: str, n: int) -> ca.Function:
-    return point_function(geo, swivel).map(n, "thread", 2)
+def _mapped(geo: str, swivel: str, n: int, vary: tuple) -> ca.Function:
+    """(p_base, V) -> outputs for n points, where the rows ``vary`` of p change from point to point
+    (passing only those rows keeps the Python-to-CasADi conversion small)."""
+    from .backend import compiled
+    base, V = ca.SX.sym("p", len(P_NAMES)), ca.SX.sym("V", len(vary))
+    p = ca.vertcat(*[V[vary.index(i)] if i in vary else base[i] for i in range(len(P_NAMES))])
+    f = steady_functions(swivel)[f"steady_point_{geo}"]
+    g = ca.Function(f"steady_point_{geo}_{len(vary)}", [base, V], [f(p)])
+    return compiled(g).map(n, "thread", 2)
 
 
 def sweep(params, kappa=None, v_wc=None, branch="stable", swivel="multibody", progress=False,
@@ -311,17 +318,19 @@ def sweep(params, kappa=None, v_wc=None, branch="stable", swivel="multibody", pr
         P[iv] = np.broadcast_to(np.asarray(v_wc, float), (n,))
     _check_inputs(plist[0], P[ik], P[iv])
     O = np.empty((len(OUT_NAMES), n))
-    geo = np.array([_geometric_branch(branch, v) for v in P[iv]])
+    geo = np.where((P[iv] > 0) == (branch != "leading"), "behind", "ahead")
+    if branch not in BRANCHES:
+        raise ValueError(f"branch = {branch!r}; allowed: {', '.join(BRANCHES)}")
+    vary = tuple(int(i) for i in np.flatnonzero(np.ptp(P, axis=1) > 0)) or (ik,)
     with Progress("steady sweep", enabled=progress) as bar:
         done = 0
         for g in ("behind", "ahead"):
             idx = np.flatnonzero(geo == g)
             for start in range(0, idx.size, chunk):
                 sel = idx[start:start + chunk]
-                m = sel.size
-                f = _mapped(g, swivel, chunk) if m == chunk else _mapped(g, swivel, m)
-                O[:, sel] = f(P[:, sel]).full()
-                done += m
+                V = P[np.ix_(vary, sel)]
+                O[:, sel] = _mapped(g, swivel, sel.size, vary)(P[:, sel[0]], V).full()
+                done += sel.size
                 bar.update(done / n, f"{done}/{n} points")
     out = dict(zip(OUT_NAMES, O))
     if branch == "stable":

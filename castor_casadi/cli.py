@@ -8,7 +8,7 @@ import sys
 from .parameters import ParameterError
 
 #: subcommand modules in castor_casadi/commands/
-COMMANDS = ["simulate", "steady", "params"]
+COMMANDS = ["simulate", "steady", "static", "params"]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -20,8 +20,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _join_negative_values(argv):
+    """Let option values start with a minus sign (``--curvature -1:1:21``, ``--r-turn -2``)."""
+    out = []
+    for item in argv:
+        if out and out[-1].startswith("--") and "=" not in out[-1] and len(item) > 1 \
+                and item[0] == "-" and (item[1].isdigit() or item[1] == "."):
+            out[-1] = f"{out[-1]}={item}"
+        else:
+            out.append(item)
+    return out
+
+
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(_join_negative_values(argv))
     try:
         return args.run(args)
     except (ParameterError, ValueError, RuntimeError) as exc:

@@ -190,7 +190,8 @@ def _surface_name(surface: str) -> str:
 
 def _check_name(name: str, source: str = "") -> None:
     if name not in _META:
-        hint = difflib.get_close_matches(name, FIELD_NAMES, n=3)
+        same_case = [n for n in FIELD_NAMES if n.lower() == name.lower()]
+        hint = same_case + [n for n in difflib.get_close_matches(name, FIELD_NAMES, n=3) if n not in same_case]
         where = f"{source}: " if source else ""
         raise ParameterError(f"{where}unknown parameter {name!r}"
                              + (f"; did you mean {', '.join(hint)}?" if hint else
@@ -206,8 +207,8 @@ def _as_float(name: str, value) -> float:
 
 
 def _range_text(m) -> str:
-    lo = "(" if m["lo_open"] else "["
-    hi = ")" if m["hi_open"] else "]"
+    lo = "(" if m["lo_open"] or m["lo"] == -INF else "["
+    hi = ")" if m["hi_open"] or m["hi"] == INF else "]"
     fmt = lambda x: "inf" if x == INF else "-inf" if x == -INF else f"{x:g}"
     return f"{lo}{fmt(m['lo'])}, {fmt(m['hi'])}{hi}"
 

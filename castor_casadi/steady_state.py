@@ -122,7 +122,7 @@ class _Symbolic:
         M_terms = [M_B3_D, -P["b_f1"] * F_B1_D, P["a_f1"] * F_B2_D, -P["m_wc"] * v ** 2 * kappa * a_G,
                    -(P["b_r1"] * rear[0] - P["b_r1"] * rear[1])]
         M_terms.append(M_minus_P - sum(M_terms))
-        self.outputs = ca.vertcat(delta, z_D, theta_dot, F_t, F_l, F_n, F_P, M_prime_P, M_minus_P,
+        self.outputs = ca.vertcat(ca.atan2(ca.sin(delta), ca.cos(delta)), z_D, theta_dot, F_t, F_l, F_n, F_P, M_prime_P, M_minus_P,
                                   -lam[3], F_B1_D, F_B2_D, M_B3_D, *F_P_terms, *M_terms,
                                   self._stability(q, p), theta_dot * P["L_ex"],
                                   ca.norm_inf(self.residual))
@@ -161,17 +161,22 @@ def _symbolic(swivel: str) -> _Symbolic:
 
 
 def initial_guess(p, geometric_branch):
-    """Small-angle start (A.77): wheel behind the stem (delta ~ (a_f1 - L_ex) kappa) or ahead of it
-    (delta ~ pi + (a_f1 + L_ex) kappa). Works on numbers and on SX."""
+    """Start for Newton from the planar geometry of a trailing castor: the wheel's rolling direction
+    is perpendicular to the line from the turn centre (0, r_turn) to the contact point, with the
+    contact L_ex behind the stem's lower end F. ``kappa a_F cos(delta) + (kappa b_F - 1) sin(delta) =
+    kappa L_ex``; the wheel behind the stem takes the + root (A.77 to first order), ahead of it the -
+    root. Works on numbers and on SX."""
     P = {n: p[i] for i, n in enumerate(P_NAMES)}
     kappa, v = P["kappa"], P["v_wc"]
-    denom = 1 - P["b_f1"] * kappa + P["L_df"] * P["phi_x"] * kappa
-    if geometric_branch == "behind":
-        delta = (P["a_f1"] - P["L_ex"]) * kappa / denom
-    else:
-        delta = math.pi + (P["a_f1"] + P["L_ex"]) * kappa / denom
+    a_F = P["a_f1"] + P["L_df"] * ca.sin(P["phi_y"]) * ca.cos(P["phi_x"])
+    b_F = P["b_f1"] - P["L_df"] * ca.sin(P["phi_x"])
+    A, B = kappa * a_F, kappa * b_F - 1
+    c = ca.fmin(1, ca.fmax(-1, kappa * P["L_ex"] / ca.sqrt(A ** 2 + B ** 2)))
+    sign = 1 if geometric_branch == "behind" else -1
+    delta = ca.atan2(B, A) + sign * ca.acos(c)
+    delta = ca.atan2(ca.sin(delta), ca.cos(delta))
     z_D = -(P["r_w"] + P["L_df"])
-    theta_dot = v * ca.cos(delta) / P["r_w"] if isinstance(delta, ca.SX) else v * math.cos(delta) / P["r_w"]
+    theta_dot = v * ca.cos(delta) / P["r_w"]
     return [delta, z_D, theta_dot] + [0] * 6  # lambda = 0
 
 
@@ -268,8 +273,15 @@ def solve_steady(params: Parameters, kappa: float | None = None, v_wc: float | N
     p = _vector(params, kappa, v_wc)
     funs = steady_functions(swivel)
     o = np.asarray(funs[f"steady_point_{geo}"](p).full()).ravel()
+    if not np.isfinite(o[0]):                       # Newton diverged: report it as a residual
+        o[OUT_NAMES.index("residual")] = np.nan
     result = _to_result(o, p)
-    if not np.all(np.isfinite(o)) or not result.residual <= tol:
+    if np.isfinite(result.residual) and not np.all(np.isfinite(o)):
+        bad = ", ".join(n for n, x in zip(OUT_NAMES, o) if not np.isfinite(x))
+        raise SteadyStateError(f"steady state has non-finite results ({bad}) at kappa = {kappa} 1/m, "
+                               f"v_wc = {v_wc} m/s (residual {result.residual:.3e}): the geometry is "
+                               "degenerate (e.g. no castor trail or a vertical spin axis)")
+    if not result.residual <= tol:
         raise SteadyStateError(f"steady state did not converge (kappa = {kappa} 1/m, v_wc = {v_wc} m/s, "
                                f"branch {branch}): residual {result.residual:.3e} > {tol:.1e}")
     if branch == "stable" and not result.stable:
@@ -341,9 +353,10 @@ def sweep(params, kappa=None, v_wc=None, branch="stable", swivel="multibody", pr
             if o[OUT_NAMES.index("stability")] < 0:
                 O[:, i] = o
         out = dict(zip(OUT_NAMES, O))
+    out["residual"][~np.isfinite(out["delta"])] = np.nan
     bad = np.flatnonzero(~(out["residual"] <= tol) | ~np.all(np.isfinite(O), axis=0))
     if bad.size:
-        worst = np.nanmax(np.where(np.isfinite(out["residual"]), out["residual"], np.inf)[bad])
+        worst = np.where(np.isfinite(out["residual"]), out["residual"], np.inf)[bad].max()
         raise SteadyStateError(f"{bad.size} of {n} steady states did not converge (first at index {bad[0]}, "
                                f"kappa = {P[ik, bad[0]]} 1/m, v_wc = {P[iv, bad[0]]} m/s); "
                                f"largest residual {worst:.3e} > {tol:.1e}")

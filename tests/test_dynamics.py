@@ -42,3 +42,32 @@ def test_equations_of_motion_are_satisfied(rng):
     f, cqq = m["f"](q, qd, p).full().ravel(), m["Cqq_qd"](q, qd, p).full().ravel()
     assert np.allclose(M @ qdd + Cq.T @ lam, f, rtol=0, atol=1e-9 * np.abs(f).max())
     assert np.allclose(Cq @ qdd, -cqq, rtol=0, atol=1e-9 * max(1, np.abs(cqq).max()))
+
+
+@pytest.mark.parametrize("caregiver", ["constraint", "free"])
+def test_lagrange_equals_tmt_on_admissible_states(rng, caregiver):
+    """The same on states projected onto the constraint manifold (Appendix F.E)."""
+    from castor_casadi.simulation import Simulator
+    sim = Simulator(caregiver)
+    tmt, lag = model(caregiver, "exact", "tmt"), model(caregiver, "exact", "lagrange")
+    for _ in range(10):
+        p = random_design(rng).to_vector()
+        q, qd = sim.project(*random_state(rng), p)
+        assert sim.violation(q, qd, p) <= 1e-12
+        (qdd_a, lam_a), (qdd_b, lam_b) = tmt["rhs"](q, qd, p), lag["rhs"](q, qd, p)
+        for a, b in ((qdd_a.full(), qdd_b.full()), (lam_a.full(), lam_b.full())):
+            assert np.abs(a - b).max() <= RTOL * max(1.0, np.abs(a).max())
+
+
+def test_mirror_symmetry_of_the_simulation():
+    """phi_x -> -phi_x with r_turn -> -r_turn flips F_t and M'_P over the whole transient."""
+    from castor_casadi.parameters import Parameters
+    from castor_casadi.simulation import simulate
+    P = Parameters.table_ii(phi_x=0.1, phi_y=0.05, r_turn=2.0)
+    a = simulate(P, t_end=0.5, stop_at_steady=False)
+    b = simulate(P.with_(phi_x=-0.1, r_turn=-2.0), t_end=0.5, stop_at_steady=False)
+    scale = np.abs(a.reactions).max()
+    assert np.abs(a.reactions[:, 0] + b.reactions[:, 0]).max() <= 1e-8 * scale     # F_t
+    assert np.abs(a.reactions[:, 1] - b.reactions[:, 1]).max() <= 1e-8 * scale     # F_P
+    assert np.abs(a.reactions[:, 2] + b.reactions[:, 2]).max() <= 1e-8 * scale     # M'_P
+    assert np.abs(a.q[:, 4] + b.q[:, 4]).max() <= 1e-9                             # delta

@@ -1,0 +1,799 @@
+"""Design optimiser: the castor geometry (and push location) that minimises the caregiver's free moment.
+
+One NLP, solved by IPOPT (``casadi.nlpsol``) in **simultaneous** form: the exact steady state of every
+scenario (floor surface, curvature kappa = 1/r_turn, weight; v_wc from the design) is a set of equality
+constraints ``steady_residual(w_s, p_s) = 0`` (steady_state.py, nine equations, unknowns ``W_NAMES``)
+with the unknowns ``w_s`` as NLP variables. ``p_s`` is built symbolically from the decision variables,
+so IPOPT gets CasADi's exact first and second derivatives. docs/optimiser.md describes the problem.
+
+NLP variable layout ``x`` (``OptimisationProblem.x_names`` spells it out for a given problem)::
+
+    x = (design variables in the order of `free` without b_P,        rad or m
+         push locations b_P: none (fixed), 1 (push="shared") or one per scenario,   m
+         L_bar (objective="shortest_bar" only),                       m
+         w_1 / w_scale, ..., w_S / w_scale (W_NAMES each, scaled),
+         delta_pref (preferred_sector with sector_method="sampled" only),   rad
+         z_hi, z_lo (max_dz_D only))                                  m
+
+Constraint layout ``g`` (``OptimisationProblem.g_names``)::
+
+    steady residuals (R_NAMES, 9 per scenario)                        = 0
+    shortest_bar: M_P,s (one per scenario)                            = 0
+                  L_bar - b_P,s (one per push location)               >= 0
+    max_F_t:  F_t,s / (m_wc g)                                        in [-max, max] / (m_wc g)
+    max_F_P:  F_P,s / (m_wc g)                                        <= max / (m_wc g)
+    preferred_sector, sector_method="slope" (default):
+                      dV/ddelta(lo) / (m_wc g) <= 0,  dV/ddelta(hi) / (m_wc g) >= 0
+                      sector_method="sampled":
+                      dV/ddelta(delta_pref) / (m_wc g)                = 0
+                      (V(delta_j) - V(delta_pref)) / (m_wc g), j on the swivel grid   >= -SECTOR_TOL
+    max_dz_D: z_hi - z_D(delta_j), z_D(delta_j) - z_lo, j on the swivel grid        >= 0
+              z_hi - z_lo                                             <= max_dz_D
+
+The branch: every scenario is kept on the **trailing** branch (the one the simulation settles into) by
+simple bounds on its unknowns: theta_dot > 0 (with a positive trail L_ex the wheel rolls forward in its
+own frame when it trails, in forward *and* in reverse motion; this is the `trailing` test of
+steady_state.py) and |delta - delta_c| <= DELTA_MAX with delta_c = 0 for v_wc > 0 (wheel behind the
+stem) and pi for v_wc < 0 (wheel ahead of the stem, trailing relative to the motion).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .kinematics import N_Q
+from .model import model
+from .parameters import _META, P_INDEX, P_NAMES, SURFACES, Parameters, ParameterError, _range_text
+from .steady_state import (OUT_NAMES, R_NAMES, RESIDUAL_TOL, W_NAMES, SteadyStateError, solve_steady,
+                           steady_functions)
+
+#: Names that may be decision variables (b_P is the push location, see `optimise`).
+FREE_NAMES = ("phi_x", "phi_y", "sigma", "L_ex", "L_ey", "L_df", "b_P")
+ANGLE_NAMES = ("phi_x", "phi_y", "sigma")
+DEFAULT_FREE = ("phi_x", "phi_y", "sigma", "b_P")
+#: Default bounds of the design variables (rad, m).
+DEFAULT_BOUNDS = {"phi_x": (-0.2, 0.2), "phi_y": (-0.2, 0.2), "sigma": (-0.2, 0.2),
+                  "L_ex": (0.01, 0.15), "L_ey": (-0.05, 0.05), "L_df": (0.05, 0.40)}
+#: Default bar length (m from the symmetry plane): upper bound of b_P for objective="free_moment"
+#: (the thesis's 0.61 m, rounded up) and of L_bar for objective="shortest_bar".
+DEFAULT_BAR_LENGTH = {"free_moment": 0.65, "shortest_bar": 1.0}
+OBJECTIVES = ("free_moment", "shortest_bar")
+PUSH_MODES = ("shared", "per_scenario")
+SECTOR_METHODS = ("slope", "sampled")
+#: Default weight of the angle regularisation (N^2 m^2 per rad^2; free_moment only).
+DEFAULT_REGULARISATION = {"free_moment": 1e-4, "shortest_bar": 0.0}
+#: Trailing-branch bound on the swivel angle (rad) about delta_c (0 forward, pi in reverse).
+DELTA_MAX = 1.3
+#: Slack of the sampled global-minimum test V(delta_j) >= V(delta_pref) - SECTOR_TOL m_wc g (m): keeps the
+#: constraint of the sample that coincides with delta_pref (zero gradient there) inactive.
+SECTOR_TOL = 1e-7
+SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
+                 "ipopt.constr_viol_tol": 1e-12, "ipopt.max_iter": 200, "ipopt.bound_relax_factor": 0.0,
+                 "ipopt.mu_strategy": "adaptive"}
+_W = {n: i for i, n in enumerate(W_NAMES)}
+
+
+_EXPLAIN = {
+    "Infeasible_Problem_Detected": "the constraints cannot all be met within the bounds "
+                                   "(IPOPT converged to a point of least infeasibility)",
+    "Maximum_Iterations_Exceeded": "the iteration limit was reached",
+    "Restoration_Failed": "IPOPT could not find its way back to the feasible set",
+    "Search_Direction_Becomes_Too_Small": "no progress possible (often an infeasible request)",
+    "Invalid_Number_Detected": "the model returned NaN or infinity at an iterate",
+}
+
+
+class OptimisationFailed(RuntimeError):
+    """Raised by `OptimisationResult.raise_if_failed` when no start converged."""
+
+
+# --- the request ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Scenario:
+    """One steady motion the design must serve: a floor surface (Table I), a curvature kappa = 1/r_turn
+    (1/m, 0 = straight line, positive = right turn) and a weight in the free-moment objective."""
+    surface: str = "hard"
+    kappa: float = 0.0
+    weight: float = 1.0
+
+    def __post_init__(self):
+        if self.surface not in SURFACES:
+            raise ParameterError(f"scenario surface = {self.surface!r} is unknown; allowed: {', '.join(SURFACES)}")
+        for name in ("kappa", "weight"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
+                    or not math.isfinite(v):
+                raise ParameterError(f"scenario {name} = {v!r} is not a finite number")
+        if self.weight < 0:
+            raise ParameterError(f"scenario weight = {self.weight!r} is negative; allowed: [0, inf)")
+
+    @property
+    def label(self) -> str:
+        return f"{self.surface}, kappa={self.kappa:g}"
+
+
+@dataclass(frozen=True)
+class _Structure:
+    """What fixes the NLP's sparsity; one solver is built per structure and process (`_problem`)."""
+    design: tuple          # free design variable names (without b_P)
+    n_scen: int
+    push: str              # "fixed", "shared" or "per_scenario"
+    objective: str
+    F_t: bool
+    F_P: bool
+    sector: str            # "" (none), "slope" or "sampled"
+    dz: bool
+    n_swivel: int
+    swivel: str
+
+    @property
+    def n_push(self) -> int:
+        return {"fixed": 0, "shared": 1, "per_scenario": self.n_scen}[self.push]
+
+
+# --- results ----------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ScenarioResult:
+    """The steady state of one scenario at the optimum (SI units, signs of docs/conventions.md)."""
+    surface: str
+    curvature: float
+    weight: float
+    b_P: float             # push location used for this scenario (m)
+    M_P: float             # free moment needed when pushing at b_P (N m), from the NLP's variables
+    M_P_check: float | None  # the same, re-evaluated by the independent root solve `solve_steady`
+    F_P: float
+    F_t: float
+    M_prime_P: float
+    M_minus_P: float
+    b_P_zero: float | None  # zero-free-moment push location M'_{-P}/F_P (Eq. 22)
+    delta: float
+    stable: bool
+    residual: float
+
+    def as_json(self) -> dict:
+        return {"surface": self.surface, "curvature": self.curvature, "weight": self.weight,
+                "b_P": self.b_P, "M_P": self.M_P, "M_P_check": self.M_P_check, "F_P": self.F_P,
+                "F_t": self.F_t, "M_prime_P": self.M_prime_P, "M_minus_P": self.M_minus_P,
+                "b_P_zero": self.b_P_zero, "delta": self.delta, "stable": self.stable,
+                "residual": self.residual}
+
+
+@dataclass(frozen=True)
+class StartOutcome:
+    """One start of the multi-start: its initial design, IPOPT's return status and objective."""
+    index: int
+    initial: dict
+    status: str
+    success: bool
+    objective: float | None
+    iterations: int
+    time: float
+    design: dict | None = None
+
+    def as_json(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class OptimisationResult:
+    """The best optimum over all starts, and every start's outcome.
+
+    ``success`` is False when no start converged (``message`` says why; ``params`` is then the best
+    design IPOPT reached, or the initial design). ``objective`` is the NLP's objective (free moment:
+    sum_s weight_s M_P,s^2 + regularisation sum(angle^2), N^2 m^2; shortest bar: L_bar, m);
+    ``sum_M_P_sq`` is sum_s weight_s M_P,s^2 alone. ``params`` is the optimum as a `Parameters`
+    (its b_P is the shared push location, or the first scenario's for push="per_scenario")."""
+    success: bool
+    status: str
+    message: str
+    objective: float | None
+    sum_M_P_sq: float | None
+    params: Parameters
+    design: dict
+    b_P: float | list | None
+    bar_length: float
+    scenarios: list
+    starts: list
+    active: list
+    problem: dict
+    wall_time: float
+    verification_error: float | None
+    preferred_delta: float | None = None
+    dz_D: float | None = None
+
+    def raise_if_failed(self) -> "OptimisationResult":
+        if not self.success:
+            raise OptimisationFailed(self.message)
+        return self
+
+    def as_json(self) -> dict:
+        d = {k: self.design.get(k, getattr(self.params, k)) for k in ("phi_x", "phi_y", "sigma")}
+        return d | {"design": self.design, "b_P": self.b_P, "bar_length": self.bar_length,
+                    "objective": self.objective, "sum_M_P_sq": self.sum_M_P_sq, "status": self.status,
+                    "success": self.success, "message": self.message,
+                    "scenarios": [s.as_json() for s in self.scenarios],
+                    "starts": [s.as_json() for s in self.starts], "active": self.active,
+                    "problem": self.problem, "wall_time": self.wall_time,
+                    "verification_error": self.verification_error,
+                    "preferred_delta": self.preferred_delta, "dz_D": self.dz_D}
+
+
+# --- the NLP ----------------------------------------------------------------------------------------
+class OptimisationProblem:
+    """The symbolic NLP of one `_Structure` and its IPOPT solver (built once, reused for every start).
+
+    NLP parameter vector (numbers of one request)::
+
+        pp = (p_base (P_NAMES), (f_rf, f_rr, kappa, weight) per scenario, w_scale (9),
+              sector (lo, hi), regularisation)
+    """
+
+    def __init__(self, st: _Structure):
+        self.st = st
+        S, nd, npush = st.n_scen, len(st.design), st.n_push
+        funs = steady_functions(st.swivel)
+        residual = funs["steady_residual"]
+        n_pp = len(P_NAMES) + 4 * S + len(W_NAMES) + 3
+        pp = ca.SX.sym("pp", n_pp)
+        base = pp[:len(P_NAMES)]
+        scen = pp[len(P_NAMES):len(P_NAMES) + 4 * S].reshape((4, S))
+        w_scale = pp[len(P_NAMES) + 4 * S:n_pp - 3]
+        sector_lo, sector_hi, reg = pp[n_pp - 3], pp[n_pp - 2], pp[n_pp - 1]
+
+        d = ca.SX.sym("design", nd)
+        push = ca.SX.sym("b_P", npush)
+        L_bar = ca.SX.sym("L_bar", 1 if st.objective == "shortest_bar" else 0)
+        xi = [ca.SX.sym(f"w{s}", len(W_NAMES)) for s in range(S)]
+        delta_pref = ca.SX.sym("delta_pref", 1 if st.sector == "sampled" else 0)
+        z_hilo = ca.SX.sym("z_hilo", 2 if st.dz else 0)
+        self.x = ca.vertcat(d, push, L_bar, *xi, delta_pref, z_hilo)
+        self.slices = {}
+        i = 0
+        for key, n in (("design", nd), ("push", npush), ("L_bar", L_bar.numel()), ("w", len(W_NAMES) * S),
+                       ("delta_pref", delta_pref.numel()), ("z_hilo", z_hilo.numel())):
+            self.slices[key] = slice(i, i + n)
+            i += n
+
+        def design_vector(p):
+            p = [p[k] for k in range(len(P_NAMES))]
+            for k, name in enumerate(st.design):
+                p[P_INDEX[name]] = d[k]
+            return p
+
+        mg = base[P_INDEX["m_wc"]] * base[P_INDEX["g"]]
+        g, lbg_kind, g_names = [], [], []
+        obj = 0
+        W, M_P, F_P, F_t = [], [], [], []
+        labels = [f"s{s}" for s in range(S)]
+        for s in range(S):
+            p = design_vector(base)
+            p[P_INDEX["f_rf"]], p[P_INDEX["f_rr"]], p[P_INDEX["kappa"]] = scen[0, s], scen[1, s], scen[2, s]
+            w = xi[s] * w_scale
+            W.append(w)
+            g.append(residual(w, ca.vertcat(*p)))
+            lbg_kind += ["eq"] * len(R_NAMES)
+            g_names += [f"{r}[{labels[s]}]" for r in R_NAMES]
+            F_P.append(-w[_W["lambda_fixed_velocity"]])                  # Eq. 55
+            F_t.append(-w[_W["lambda_tangent"]])                         # Eq. 54
+            M_prime = -w[_W["lambda_fixed_rotation"]]                    # Eq. 56
+            if st.push == "fixed":
+                b = base[P_INDEX["b_P"]]
+            else:
+                b = push[0] if st.push == "shared" else push[s]
+            M_P.append(M_prime + b * F_P[s])                             # Eq. 20
+            if st.objective == "free_moment":
+                obj += scen[3, s] * M_P[s] ** 2
+        if st.objective == "shortest_bar":
+            obj = L_bar[0]
+            g.append(ca.vertcat(*M_P))
+            lbg_kind += ["eq"] * S
+            g_names += [f"M_P[{labels[s]}] = 0" for s in range(S)]
+            g.append(L_bar[0] - push)
+            lbg_kind += ["ge0"] * npush
+            g_names += [f"L_bar - b_P[{labels[s] if npush > 1 else 'shared'}] >= 0" for s in range(npush)]
+        angles = [d[k] for k, n in enumerate(st.design) if n in ANGLE_NAMES]
+        if angles:
+            obj += reg * ca.sumsqr(ca.vertcat(*angles))
+        if st.F_t:
+            g.append(ca.vertcat(*F_t) / mg)
+            lbg_kind += ["F_t"] * S
+            g_names += [f"|F_t[{labels[s]}]| <= max_F_t" for s in range(S)]
+        if st.F_P:
+            g.append(ca.vertcat(*F_P) / mg)
+            lbg_kind += ["F_P"] * S
+            g_names += [f"F_P[{labels[s]}] <= max_F_P" for s in range(S)]
+
+        # statics: z_D(delta) and V(delta) on the swivel grid (design only, no scenario)
+        if st.sector == "slope":
+            zV = _static_function()
+            p_static = ca.vertcat(*design_vector(base))
+            g.append(ca.vertcat(zV(sector_lo, p_static)[2], zV(sector_hi, p_static)[2]) / mg)
+            lbg_kind += ["le0", "ge0"]
+            g_names += ["dV/ddelta(sector lo) <= 0", "dV/ddelta(sector hi) >= 0"]
+        if st.sector == "sampled" or st.dz:
+            zV = _static_function()
+            p_static = ca.vertcat(*design_vector(base))
+            grid = swivel_grid(st.n_swivel)
+            zs, Vs = [], []
+            for dj in grid:
+                z_j, V_j, _ = zV(dj, p_static)
+                zs.append(z_j)
+                Vs.append(V_j)
+            if st.sector == "sampled":
+                _, V_pref, dV_pref = zV(delta_pref[0], p_static)
+                g.append(dV_pref / mg)
+                lbg_kind.append("eq")
+                g_names.append("dV/ddelta(delta_pref) = 0")
+                g.append((ca.vertcat(*Vs) - V_pref) / mg)
+                lbg_kind += ["V"] * len(grid)
+                g_names += [f"V({dj:.3f}) - V(delta_pref) >= 0" for dj in grid]
+            if st.dz:
+                z = ca.vertcat(*zs)
+                g.append(ca.vertcat(z_hilo[0] - z, z - z_hilo[1]))
+                lbg_kind += ["ge0"] * (2 * len(grid))
+                g_names += [f"z_hi - z_D({dj:.3f}) >= 0" for dj in grid]
+                g_names += [f"z_D({dj:.3f}) - z_lo >= 0" for dj in grid]
+                g.append(z_hilo[0] - z_hilo[1])
+                lbg_kind.append("dz")
+                g_names.append("z_hi - z_lo <= max_dz_D")
+
+        self.g = ca.vertcat(*g)
+        self.g_kind = lbg_kind
+        self.g_names = g_names
+        self.pp = pp
+        nlp = {"x": self.x, "p": pp, "f": obj, "g": self.g}
+        self.solver = ca.nlpsol("castor_design", "ipopt", nlp, IPOPT_OPTIONS)
+        self.report = ca.Function("report", [self.x, pp],
+                                  [ca.horzcat(*W), ca.vertcat(*M_P), ca.vertcat(*F_P), ca.vertcat(*F_t)])
+
+    def x_names(self, labels) -> list:
+        st = self.st
+        names = list(st.design)
+        names += ["b_P"] if st.push == "shared" else [f"b_P[{lab}]" for lab in labels][:st.n_push]
+        names += ["L_bar"] if st.objective == "shortest_bar" else []
+        names += [f"{w}[{lab}]" for lab in labels for w in W_NAMES]
+        names += ["delta_pref"] if st.sector == "sampled" else []
+        names += ["z_hi", "z_lo"] if st.dz else []
+        return names
+
+
+@functools.lru_cache(maxsize=32)
+def _problem(st: _Structure) -> OptimisationProblem:
+    return OptimisationProblem(st)
+
+
+def swivel_grid(n: int) -> np.ndarray:
+    """The sampled swivel turn: n angles 2 pi j / n (rad)."""
+    return 2 * np.pi * np.arange(n) / n
+
+
+@functools.lru_cache(maxsize=None)
+def _static_function() -> ca.Function:
+    """(delta, p) -> (z_D, V, dV/ddelta) in static contact (Section II-D).
+
+    The contact constraint (Eq. 39) is affine in z_D (z_D moves D, and with it the whole castor,
+    vertically), so z_D(delta) = -C(delta, 0) / (dC/dz_D) is exact; V = the model's potential energy
+    (-P_f m_wc g z_D for the massless castor of Table II, plus fork and wheel weights) at that z_D."""
+    m = model("constraint", "exact", "tmt")
+    delta, z, p = ca.SX.sym("delta"), ca.SX.sym("z_D"), ca.SX.sym("p", len(P_NAMES))
+    q = ca.vertcat(0, 0, 0, 0, delta, z)
+    C = m["C"](q, ca.SX.zeros(N_Q), p)[0]
+    dC = ca.jacobian(C, z)
+    if ca.depends_on(dC, z):
+        raise RuntimeError("the contact constraint is not affine in z_D; z_D(delta) needs a root solve")
+    z_D = -ca.substitute(C, z, 0) / dC
+    V = m["energy"](ca.vertcat(0, 0, 0, 0, delta, z_D), ca.SX.zeros(N_Q), p)[1]
+    return ca.Function("static_contact", [delta, p], [z_D, V, ca.jacobian(V, delta)],
+                       ["delta", "p"], ["z_D", "V", "dV_ddelta"], {"cse": True})
+
+
+def static_profile(params: Parameters, n: int = 360) -> dict:
+    """z_D(delta) and V(delta) over a swivel turn (n samples) and the preferred orientation: the delta of
+    least V in [0, 2 pi), refined by a parabola through the best sample and its neighbours; None when V
+    is flat (an upright castor has no preferred orientation)."""
+    grid = swivel_grid(n)
+    f = _static_function().map(n)
+    z, V, dV = (np.asarray(a.full()).ravel() for a in f(grid[None, :], params.to_vector()))
+    pref = None
+    if V.max() - V.min() > 1e-9 * params.m_wc * params.g:
+        i = int(np.argmin(V))
+        v0, v1, v2 = V[i - 1], V[i], V[(i + 1) % n]
+        curv = v0 - 2 * v1 + v2
+        step = 0.5 * (v0 - v2) / curv if curv > 0 else 0.0
+        pref = float((grid[i] + step * 2 * np.pi / n) % (2 * np.pi))
+    return {"delta": grid, "z_D": z, "V": V, "dV": dV, "preferred": pref, "dz_D": float(z.max() - z.min())}
+
+
+# --- validation -------------------------------------------------------------------------------------
+def _check_bounds(free_design, bounds):
+    out = {}
+    for name, value in (bounds or {}).items():
+        if name == "b_P":
+            raise ParameterError("bounds for b_P are b_r1 <= b_P <= bar_length: set bar_length instead")
+        if name not in FREE_NAMES:
+            raise ParameterError(f"bounds given for {name!r}, which cannot be a decision variable; "
+                                 f"allowed: {', '.join(FREE_NAMES[:-1])}")
+    for name in free_design:
+        lo, hi = (bounds or {}).get(name, DEFAULT_BOUNDS[name])
+        m = _META[name]
+        unit = m["unit"]
+        for v in (lo, hi):
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
+                    or not math.isfinite(v):
+                raise ParameterError(f"bound {v!r} of {name} is not a finite number ({unit})")
+        if lo > hi:
+            raise ParameterError(f"bounds of {name}: lower {lo!r} {unit} > upper {hi!r} {unit}")
+        ok_lo = lo > m["lo"] if m["lo_open"] else lo >= m["lo"]
+        ok_hi = hi < m["hi"] if m["hi_open"] else hi <= m["hi"]
+        if not (ok_lo and ok_hi):
+            raise ParameterError(f"bounds [{lo!r}, {hi!r}] {unit} of {name} leave the admissible range "
+                                 f"{_range_text(m)} {unit} ({m['doc']}): no design there exists")
+        if name == "L_ex" and lo <= 0:
+            raise ParameterError(f"bounds [{lo!r}, {hi!r}] m of L_ex: the trailing branch needs a positive "
+                                 "trail; allowed: 0 < lower <= upper")
+        out[name] = (float(lo), float(hi))
+    return out
+
+
+def _positive_or_none(name, value, unit):
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
+            or not math.isfinite(value) or value <= 0:
+        raise ParameterError(f"{name} = {value!r} {unit}; allowed: a positive finite number (or None)")
+    return float(value)
+
+
+def _scenarios(surfaces, curvatures, scenarios):
+    if scenarios is not None:
+        out = [s if isinstance(s, Scenario) else Scenario(*s) if isinstance(s, (tuple, list))
+               else Scenario(**s) for s in scenarios]
+    else:
+        if isinstance(surfaces, str):
+            surfaces = [surfaces]
+        out = [Scenario(sf, float(k)) for sf in surfaces for k in np.atleast_1d(curvatures)]
+    if not out:
+        raise ParameterError("no scenarios: give at least one surface and one curvature")
+    return out
+
+
+# --- the solve --------------------------------------------------------------------------------------
+def optimise(params: Parameters | None = None, *, free=DEFAULT_FREE, surfaces=("hard", "carpet"),
+             curvatures=(0.0,), scenarios=None, objective: str = "free_moment", push: str = "shared",
+             bar_length: float | None = None, bounds: dict | None = None,
+             regularisation: float | None = None, max_F_t: float | None = None,
+             max_F_P: float | None = None, preferred_sector: tuple | None = None,
+             sector_method: str = "slope", max_dz_D: float | None = None, n_swivel: int = 36,
+             starts=6, seed: int = 6, swivel: str = "multibody") -> OptimisationResult:
+    """Optimise the design `params` (default: Table II on a hard floor) for the scenarios.
+
+    free: decision variables, a subset of FREE_NAMES. "b_P" makes the push location free
+        (between b_r1 and bar_length); without it M_P is evaluated at params.b_P. The shortest-bar
+        objective always has free push locations.
+    surfaces, curvatures: the scenarios are their product (curvature kappa = 1/r_turn in 1/m), weight 1;
+        or give `scenarios` (Scenario objects or (surface, kappa, weight) tuples).
+    objective: "free_moment" = sum_s weight_s M_P,s^2 + regularisation * sum(free angles^2);
+        "shortest_bar" = minimise L_bar subject to M_P,s = 0, b_r1 <= b_P,s <= L_bar <= bar_length.
+    push: "shared" (one b_P for every scenario) or "per_scenario".
+    bar_length: upper bound of b_P (free_moment) or of L_bar (shortest_bar); DEFAULT_BAR_LENGTH.
+    bounds: {name: (lo, hi)} overriding DEFAULT_BOUNDS.
+    max_F_t (N): |F_t| on every scenario; max_F_P (N): F_P on every scenario.
+    preferred_sector (rad, rad): the static preferred swivel angle (minimum potential energy, Section
+        II-D) must lie in [lo, hi] (e.g. (-pi/2, pi/2): not pointing backwards). sector_method "slope"
+        (default): V falls into the sector at both edges, dV/ddelta(lo) <= 0 <= dV/ddelta(hi); "sampled":
+        a stationary point in the sector that is the minimum over the n_swivel samples. The result
+        checks the preferred orientation on a fine grid (docs/optimiser.md).
+    max_dz_D (m): the height change of D over a full swivel turn (n_swivel samples).
+    starts: number of starts (the first is `params` itself, clipped into the bounds; the others are
+        spread over the box by a seeded generator) or a list of {name: value} initial designs.
+    """
+    t0 = time.perf_counter()
+    params = Parameters() if params is None else params
+    if objective not in OBJECTIVES:
+        raise ParameterError(f"objective = {objective!r}; allowed: {', '.join(OBJECTIVES)}")
+    if push not in PUSH_MODES:
+        raise ParameterError(f"push = {push!r}; allowed: {', '.join(PUSH_MODES)}")
+    free = tuple(free.split(",")) if isinstance(free, str) else tuple(free)
+    for name in free:
+        if name not in FREE_NAMES:
+            raise ParameterError(f"free variable {name!r} is unknown; allowed: {', '.join(FREE_NAMES)}")
+    if len(set(free)) != len(free):
+        raise ParameterError(f"free variables {free} name one variable twice")
+    design_names = tuple(n for n in FREE_NAMES if n in free and n != "b_P")
+    push_mode = push if ("b_P" in free or objective == "shortest_bar") else "fixed"
+    if not design_names and push_mode == "fixed":
+        raise ParameterError("nothing to optimise: free names no design variable and b_P is fixed")
+    box = _check_bounds(design_names, bounds)
+    scen = _scenarios(surfaces, curvatures, scenarios)
+    if params.v_wc == 0:
+        raise ParameterError("v_wc = 0 m/s: the steady state needs motion; allowed: v_wc != 0")
+    bar = DEFAULT_BAR_LENGTH[objective] if bar_length is None else bar_length
+    if isinstance(bar, bool) or not isinstance(bar, (int, float, np.floating, np.integer)) \
+            or not math.isfinite(bar):
+        raise ParameterError(f"bar_length = {bar!r} m is not a finite number")
+    bar = float(bar)
+    if push_mode != "fixed" and bar < params.b_r1:
+        raise ParameterError(f"bar_length = {bar!r} m is shorter than b_r1 = {params.b_r1!r} m: no push "
+                             f"location b_r1 <= b_P <= bar_length exists; allowed: bar_length >= {params.b_r1!r}")
+    reg = DEFAULT_REGULARISATION[objective] if regularisation is None else regularisation
+    if not math.isfinite(reg) or reg < 0:
+        raise ParameterError(f"regularisation = {reg!r}; allowed: [0, inf)")
+    max_F_t = _positive_or_none("max_F_t", max_F_t, "N")
+    max_F_P = _positive_or_none("max_F_P", max_F_P, "N")
+    max_dz_D = _positive_or_none("max_dz_D", max_dz_D, "m")
+    if preferred_sector is not None:
+        lo, hi = (float(v) for v in preferred_sector)
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi or hi - lo >= 2 * math.pi:
+            raise ParameterError(f"preferred_sector = ({lo!r}, {hi!r}) rad; allowed: finite lo <= hi, "
+                                 "hi - lo < 2 pi")
+    if sector_method not in SECTOR_METHODS:
+        raise ParameterError(f"sector_method = {sector_method!r}; allowed: {', '.join(SECTOR_METHODS)}")
+    if int(n_swivel) != n_swivel or n_swivel < 8:
+        raise ParameterError(f"n_swivel = {n_swivel!r}; allowed: an integer >= 8")
+
+    st = _Structure(design_names, len(scen), push_mode, objective, max_F_t is not None,
+                    max_F_P is not None, sector_method if preferred_sector is not None else "",
+                    max_dz_D is not None,
+                    int(n_swivel), swivel)
+    prob = _problem(st)
+    labels = [s.label for s in scen]
+    x_names = prob.x_names(labels)
+    g_names = [_relabel(n, labels) for n in prob.g_names]
+    mg = params.m_wc * params.g
+
+    # numbers of this request
+    base = params.to_vector()
+    w_scale = np.array([1.0, 0.1, abs(params.v_wc) / params.r_w] + [0.01 * mg] * 6)
+    per_scen = np.array([[SURFACES[s.surface]["f_rf"], SURFACES[s.surface]["f_rr"], s.kappa, s.weight]
+                         for s in scen]).ravel()                  # scenario by scenario (column-major 4 x S)
+    sector = tuple(float(v) for v in preferred_sector) if preferred_sector is not None else (0.0, 0.0)
+    pp = np.concatenate([base, per_scen, w_scale, sector, [reg]])
+    delta_c = 0.0 if params.v_wc > 0 else math.pi
+    lbx, ubx = np.full(len(x_names), -np.inf), np.full(len(x_names), np.inf)
+    sl = prob.slices
+    lbx[sl["design"]] = [box[n][0] for n in design_names]
+    ubx[sl["design"]] = [box[n][1] for n in design_names]
+    lbx[sl["push"]], ubx[sl["push"]] = params.b_r1, bar
+    lbx[sl["L_bar"]], ubx[sl["L_bar"]] = params.b_r1, bar
+    wl, wu = np.full((len(scen), len(W_NAMES)), -np.inf), np.full((len(scen), len(W_NAMES)), np.inf)
+    wl[:, 0], wu[:, 0] = delta_c - DELTA_MAX, delta_c + DELTA_MAX
+    wl[:, 2] = 0.0                                                  # theta_dot > 0: trailing
+    lbx[sl["w"]], ubx[sl["w"]] = (wl / w_scale).ravel(), (wu / w_scale).ravel()
+    if st.sector == "sampled":
+        lbx[sl["delta_pref"]], ubx[sl["delta_pref"]] = preferred_sector
+    lbg, ubg = np.zeros(len(g_names)), np.zeros(len(g_names))
+    for k, kind in enumerate(prob.g_kind):
+        if kind == "ge0":
+            ubg[k] = np.inf
+        elif kind == "le0":
+            lbg[k] = -np.inf
+        elif kind == "F_t":
+            lbg[k], ubg[k] = -max_F_t / mg, max_F_t / mg
+        elif kind == "F_P":
+            lbg[k], ubg[k] = -np.inf, max_F_P / mg
+        elif kind == "V":
+            lbg[k], ubg[k] = -SECTOR_TOL, np.inf
+        elif kind == "dz":
+            lbg[k], ubg[k] = -np.inf, max_dz_D
+
+    # starts
+    initial = _initial_designs(params, design_names, box, starts, seed)
+    outcomes, best = [], None
+    for k, init in enumerate(initial):
+        ts = time.perf_counter()
+        x0 = _initial_point(prob, params, init, scen, w_scale, bar, preferred_sector, n_swivel)
+        if isinstance(x0, str):
+            outcomes.append(StartOutcome(k, init, f"not started: {x0}", False, None, 0,
+                                         time.perf_counter() - ts))
+            continue
+        x0 = np.clip(x0, lbx, ubx)
+        sol = prob.solver(x0=x0, p=pp, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        stats = prob.solver.stats()
+        status = stats["return_status"]
+        ok = status in SUCCESS_STATUSES
+        f = float(sol["f"])
+        x = np.asarray(sol["x"].full()).ravel()
+        design = {n: float(v) for n, v in zip(design_names, x[sl["design"]])}
+        outcomes.append(StartOutcome(k, init, status, ok, f if math.isfinite(f) else None,
+                                     int(stats["iter_count"]), time.perf_counter() - ts, design))
+        key = (ok, -f if math.isfinite(f) else -np.inf)
+        if best is None or key > best[0]:
+            best = (key, x, sol, status)
+    problem = {"free": list(free), "objective": objective, "push": push_mode, "bar_length": bar,
+               "bounds": {n: list(box[n]) for n in design_names}, "regularisation": reg,
+               "scenarios": [dataclasses.asdict(s) for s in scen], "max_F_t": max_F_t, "max_F_P": max_F_P,
+               "preferred_sector": list(preferred_sector) if preferred_sector is not None else None,
+               "sector_method": sector_method if preferred_sector is not None else None,
+               "max_dz_D": max_dz_D, "n_swivel": int(n_swivel), "swivel": swivel,
+               "trailing_branch": f"theta_dot >= 0, |delta - {delta_c:g}| <= {DELTA_MAX}",
+               "x_names": x_names, "g_names": g_names}
+    if best is None:
+        return OptimisationResult(False, "not started", "no start could be initialised: "
+                                  + "; ".join(o.status for o in outcomes), None, None, params, {}, None, bar,
+                                  [], outcomes, [], problem, time.perf_counter() - t0, None)
+    (ok, _), x, sol, status = best
+    return _result(prob, params, scen, x, sol, status, ok, pp, lbx, ubx, lbg, ubg, x_names, g_names,
+                   design_names, push_mode, bar, outcomes, problem, t0, swivel)
+
+
+def _relabel(name, labels):
+    for s in range(len(labels) - 1, -1, -1):
+        name = name.replace(f"[s{s}]", f"[{labels[s]}]")
+    return name
+
+
+def _initial_designs(params, names, box, starts, seed):
+    if isinstance(starts, int):
+        if starts < 1:
+            raise ParameterError(f"starts = {starts!r}; allowed: an integer >= 1 or a list of designs")
+        first = {n: float(np.clip(getattr(params, n), *box[n])) for n in names}
+        rng = np.random.default_rng(seed)
+        out = [first]
+        for _ in range(starts - 1):
+            out.append({n: float(box[n][0] + (box[n][1] - box[n][0]) * (0.1 + 0.8 * rng.random()))
+                        for n in names})
+        return out
+    out = []
+    for init in starts:
+        for n in init:
+            if n not in names:
+                raise ParameterError(f"start {init}: {n!r} is not a free design variable ({', '.join(names)})")
+        out.append({n: float(np.clip(init.get(n, getattr(params, n)), *box[n])) for n in names})
+    if not out:
+        raise ParameterError("starts is an empty list; give at least one initial design")
+    return out
+
+
+def _initial_point(prob, params, init, scen, w_scale, bar, sector, n_swivel):
+    """x0 for one start: each scenario's w from the root solve at the initial design, push locations
+    from the least-squares/zero-moment formulas; a string says why the start cannot be initialised."""
+    st, sl = prob.st, prob.slices
+    design = params.with_(**init)
+    x0 = np.zeros(prob.x.numel())
+    x0[sl["design"]] = [init[n] for n in st.design]
+    W = []
+    for s in scen:
+        w = trailing_steady_w(design.on(s.surface), s.kappa, st.swivel)
+        if isinstance(w, str):
+            return w
+        W.append(w)
+    x0[sl["w"]] = np.concatenate([w / w_scale for w in W])
+    F_P = np.array([-w[_W["lambda_fixed_velocity"]] for w in W])
+    M_m = np.array([w[_W["lambda_fixed_rotation"]] for w in W])          # M'_{-P} = -M'_P = lambda
+    wt = np.array([s.weight for s in scen])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b_zero = np.clip(np.where(F_P != 0, M_m / np.where(F_P != 0, F_P, 1), bar), params.b_r1, bar)
+    if st.push == "shared":
+        den = np.sum(wt * F_P ** 2)
+        b = np.sum(wt * F_P * M_m) / den if den > 0 else params.b_r1
+        x0[sl["push"]] = np.clip(b, params.b_r1, bar) if st.objective == "free_moment" else b_zero.max()
+    elif st.push == "per_scenario":
+        x0[sl["push"]] = b_zero
+    if st.objective == "shortest_bar":
+        x0[sl["L_bar"]] = np.max(x0[sl["push"]])
+    if st.sector == "sampled" or st.dz:
+        prof = static_profile(design, max(4 * n_swivel, 360))
+        if st.sector == "sampled":
+            rel = (prof["delta"] - sector[0]) % (2 * np.pi)           # the samples counted from lo
+            inside = rel <= sector[1] - sector[0]
+            V = np.where(inside, prof["V"], np.inf)                   # least V inside the sector
+            x0[sl["delta_pref"]] = sector[0] + rel[np.argmin(V)] if np.any(inside) \
+                else 0.5 * (sector[0] + sector[1])
+        if st.dz:
+            x0[sl["z_hilo"]] = [prof["z_D"].max(), prof["z_D"].min()]
+    return x0
+
+
+def trailing_steady_w(params: Parameters, kappa: float, swivel: str = "multibody"):
+    """The root vector w (W_NAMES) of the trailing steady state at curvature kappa, by the same Newton
+    solve as `solve_steady`; a string saying why when it does not converge onto the trailing branch."""
+    funs = steady_functions(swivel)
+    p = params.to_vector()
+    p[P_INDEX["kappa"]] = kappa
+    geo = "behind" if params.v_wc > 0 else "ahead"
+    w = np.asarray(funs[f"steady_solve_{geo}"](p).full()).ravel()
+    res = np.asarray(funs["steady_residual"](w, p).full()).ravel()
+    where = f"{params.f_rf=}, {params.f_rr=}, kappa={kappa}".replace("params.", "")
+    if not (np.all(np.isfinite(w)) and np.max(np.abs(res)) <= RESIDUAL_TOL):
+        return f"steady state at the initial design did not converge ({where})"
+    if not w[_W["theta_dot"]] > 0:
+        return f"steady state at the initial design is not on the trailing branch ({where})"
+    return w
+
+
+def _result(prob, params, scen, x, sol, status, ok, pp, lbx, ubx, lbg, ubg, x_names, g_names,
+            design_names, push_mode, bar, outcomes, problem, t0, swivel):
+    st, sl = prob.st, prob.slices
+    design = {n: float(v) for n, v in zip(design_names, x[sl["design"]])}
+    push = x[sl["push"]]
+    b_first = float(push[0]) if push.size else params.b_P
+    opt = params.with_(**design, b_P=b_first)
+    W, M_P, F_P, F_t = (np.asarray(a.full()) for a in prob.report(x, pp))
+    outs = steady_functions(swivel)["steady_outputs"]
+    results, errs = [], []
+    for s, sc in enumerate(scen):
+        b = float(push[s]) if push_mode == "per_scenario" else b_first
+        p = opt.on(sc.surface).with_(b_P=b).to_vector()
+        p[P_INDEX["kappa"]] = sc.kappa
+        o = dict(zip(OUT_NAMES, np.asarray(outs(W[:, s], p).full()).ravel()))
+        try:
+            chk = solve_steady(opt.on(sc.surface).with_(b_P=b), kappa=sc.kappa, branch="trailing",
+                               swivel=swivel)
+            M_chk = float(chk.M_P)
+            errs.append(abs(M_chk - float(M_P[s, 0])))
+        except SteadyStateError:
+            M_chk = None                   # the root solve did not converge at the optimum: no check
+            errs.append(math.inf)
+        Fp = float(F_P[s, 0])
+        results.append(ScenarioResult(
+            sc.surface, sc.kappa, sc.weight, b, float(M_P[s, 0]), M_chk, Fp, float(F_t[s, 0]),
+            float(o["M_prime_P"]), float(o["M_minus_P"]), float(o["M_minus_P"]) / Fp if Fp != 0 else None,
+            float(o["delta"]), bool(o["stability"] < 0), float(o["residual"])))
+    g = np.asarray(sol["g"].full()).ravel()
+    active = _active(x, lbx, ubx, x_names, g, lbg, ubg, g_names, prob.g_kind)
+    sum_sq = float(sum(r.weight * r.M_P ** 2 for r in results))
+    f = float(sol["f"])
+    n_ok = sum(o.success for o in outcomes)
+    viol = float(np.max(np.maximum(np.maximum(lbg - g, g - ubg), 0))) if g.size else 0.0
+    pref = dz = None
+    sector_note = ""
+    if st.sector or st.dz:
+        prof = static_profile(opt, max(20 * st.n_swivel, 720))
+        dz = prof["dz_D"]
+    if st.sector and prof["preferred"] is not None:
+        lo, hi = problem["preferred_sector"]
+        rel = (prof["preferred"] - lo) % (2 * math.pi)             # counted from lo, in [0, 2 pi)
+        inside = rel <= hi - lo + 1e-6 or rel >= 2 * math.pi - 1e-6
+        pref = lo + rel if inside or rel - (hi - lo) < 2 * math.pi - rel else lo + rel - 2 * math.pi
+        if not inside:
+            sector_note = (f"the preferred orientation (checked on {prof['delta'].size} samples) is "
+                           f"{pref:.4f} rad, outside the sector [{lo:g}, {hi:g}] rad: V(delta) has more than "
+                           "one minimum; try sector_method='sampled'")
+    if ok and not sector_note:
+        message = (f"IPOPT {status} in {n_ok} of {len(outcomes)} starts; best objective {f:.6g}; "
+                   f"constraint violation {viol:.1e}")
+        unstable = [r.surface + f", kappa={r.curvature:g}" for r in results if not r.stable]
+        if unstable:
+            message += "; trailing branch not stable in: " + "; ".join(unstable)
+    elif ok:
+        ok = False
+        message = f"optimisation FAILED: IPOPT {status}, but {sector_note}"
+    else:
+        statuses = sorted({o.status for o in outcomes})
+        why = "; ".join(f"{s}: {_EXPLAIN.get(s, 'IPOPT stopped without converging')}" for s in statuses)
+        message = (f"optimisation FAILED: none of {len(outcomes)} starts converged ({why}). The design "
+                   f"reported is where IPOPT stopped (constraint violation {viol:.1e}); it is not an optimum")
+    b_out = (None if push_mode == "fixed" else b_first if push_mode == "shared"
+             else [float(v) for v in push])
+    L = float(x[sl["L_bar"]][0]) if st.objective == "shortest_bar" else bar
+    err = float(max(errs)) if errs and math.isfinite(max(errs)) else None
+    return OptimisationResult(ok, status, message, f, sum_sq, opt, design, b_out, L, results, outcomes,
+                              active, problem, time.perf_counter() - t0, err, pref, dz)
+
+
+def _active(x, lbx, ubx, x_names, g, lbg, ubg, g_names, kinds, tol=1e-7):
+    out = []
+    for v, lo, hi, n in zip(x, lbx, ubx, x_names):
+        if n.split("[")[0] in W_NAMES or n in ("z_hi", "z_lo"):
+            if np.isfinite(lo) and v - lo <= tol * (1 + abs(lo)):
+                out.append(f"{n} at its lower bound (branch constraint)")
+            elif np.isfinite(hi) and hi - v <= tol * (1 + abs(hi)):
+                out.append(f"{n} at its upper bound (branch constraint)")
+            continue
+        if np.isfinite(lo) and v - lo <= tol * (1 + abs(lo)):
+            out.append(f"{n} = {lo:g} (lower bound)")
+        elif np.isfinite(hi) and hi - v <= tol * (1 + abs(hi)):
+            out.append(f"{n} = {hi:g} (upper bound)")
+    for v, lo, hi, n, kind in zip(g, lbg, ubg, g_names, kinds):
+        if kind == "eq":
+            continue
+        if (np.isfinite(lo) and v - lo <= tol * (1 + abs(lo))) or (np.isfinite(hi) and hi - v <= tol * (1 + abs(hi))):
+            out.append(n + " (active)")
+    return out

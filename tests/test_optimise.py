@@ -1,0 +1,254 @@
+"""The design optimiser (castor_casadi.optimise): the thesis's special case, the one-push-location
+question, agreement with the independent root solve, clear refusals, multi-start reporting, designer
+constraints and the CLI. Numbers are documented in docs/optimiser.md."""
+import json
+import math
+
+import pytest
+
+from castor_casadi.cli import main
+from castor_casadi.optimise import (OptimisationFailed, Scenario, optimise, static_profile,
+                                    swivel_grid)
+from castor_casadi.parameters import Parameters, ParameterError
+from castor_casadi.steady_state import solve_steady
+
+TABLE_II = Parameters()
+
+
+def _steady(params, surface, kappa=0.0, b_P=None):
+    p = params.on(surface) if b_P is None else params.on(surface).with_(b_P=b_P)
+    return solve_steady(p, kappa=kappa, branch="trailing")
+
+
+# --- (a) the thesis's special case (Sections VII-C and VIII) -------------------------------------
+def test_thesis_special_case_shortest_bar_per_surface():
+    """Only phi_x free, straight line, both floors, one push location per floor with b_r1 <= b_P,
+    shortest bar. Thesis: phi_x = 0.05 rad, bar b_P = 0.61 m (erratum 14). The exact steady state with
+    the multibody swivel model gives phi_x = 0.051281 rad and 0.632628 m; the carpet needs b_P = b_r1
+    (active) and the hard floor sets the bar length."""
+    res = optimise(free=("phi_x",), objective="shortest_bar", push="per_scenario")
+    assert res.success, res.message
+    phi_x, bar = res.design["phi_x"], res.bar_length
+    assert phi_x == pytest.approx(0.05, abs=0.003)                  # thesis, Section VIII
+    assert bar == pytest.approx(0.61, abs=0.03)                     # thesis, Sections VII-C, VIII
+    assert phi_x == pytest.approx(0.0512814089, abs=1e-8)           # this model (regression)
+    assert bar == pytest.approx(0.6326280896, abs=1e-8)
+    carpet, hard = _steady(res.params, "carpet"), _steady(res.params, "hard")
+    assert abs(carpet.b_P - TABLE_II.b_r1) <= 1e-8                  # lower bound active
+    assert abs(hard.b_P - bar) <= 1e-8                              # the hard floor sets the bar
+    assert any(a.startswith("b_P[carpet") and "lower bound" in a for a in res.active)
+    assert any(a.startswith("L_bar - b_P[hard") for a in res.active)
+
+
+def test_thesis_special_case_with_eq23_swivel_model_gives_the_thesis_numbers():
+    """With the thesis's own swivel balance (Eq. 23, its '.' markers) the same problem gives the
+    thesis's 0.61 m: phi_x = 0.047788 rad, bar 0.613116 m."""
+    res = optimise(free=("phi_x",), objective="shortest_bar", push="per_scenario", swivel="eq23", starts=2)
+    assert res.success, res.message
+    assert res.design["phi_x"] == pytest.approx(0.0477877, abs=1e-6)
+    assert res.bar_length == pytest.approx(0.61, abs=0.005)
+    hard = solve_steady(res.params.on("hard"), kappa=0.0, branch="trailing", swivel="eq23")
+    assert abs(hard.b_P - res.bar_length) <= 1e-8
+
+
+def test_one_push_location_with_only_cant_is_infeasible_and_says_so():
+    """The thesis's conclusion: with phi_x alone no single push location serves both floors."""
+    res = optimise(free=("phi_x",), objective="shortest_bar", push="shared", starts=3)
+    assert not res.success
+    assert res.status == "Infeasible_Problem_Detected"
+    assert "FAILED" in res.message and "cannot all be met" in res.message
+    with pytest.raises(OptimisationFailed, match="none of 3 starts converged"):
+        res.raise_if_failed()
+
+
+# --- (b) one shared push location for both floors -------------------------------------------------
+def test_one_shared_push_location_zero_free_moment_needs_lateral_trail():
+    """Straight line, both floors, ONE push location b_P in [b_r1, 0.65 m].
+
+    F_P is fixed by the rolling resistance (10 N hard, 21.67 N carpet, whatever the castor angles), so
+    M_P = 0 on both floors at one b_P needs M'_{-P} to grow by the same factor 2.167 from hard to carpet.
+    A cant alone gives an M'_{-P} that hardly depends on the floor (F_t ~ L_ex phi_x F_n). The floor
+    enters M'_{-P} through the rolling resistance F_l and its moment arm about the swivel axis (lateral
+    trail L_ey - r_w sigma, and rho of the multibody swivel model). With L_ey free in +-0.05 m (and
+    phi_x, phi_y, sigma) the minimum of sum M_P^2 is ZERO: a negative cant supplies a floor-independent
+    part and F_l times the lateral trail a part proportional to the rolling resistance. With L_ey = 0
+    (only r_w sigma <= 1.9 cm of arm) the minimum is strictly positive: 1.2578 N^2 m^2."""
+    free = ("phi_x", "phi_y", "sigma", "L_ey", "b_P")
+    res = optimise(free=free, regularisation=0.0, starts=4)
+    assert res.success, res.message
+    assert res.sum_M_P_sq < 1e-16
+    b = res.b_P
+    assert TABLE_II.b_r1 <= b <= 0.65
+    hard, carpet = _steady(res.params, "hard", b_P=b), _steady(res.params, "carpet", b_P=b)
+    assert abs(hard.M_P) < 1e-8 and abs(carpet.M_P) < 1e-8
+    assert hard.b_P == pytest.approx(b, abs=1e-8) and carpet.b_P == pytest.approx(b, abs=1e-8)
+    ratio = carpet.F_P / hard.F_P
+    assert ratio == pytest.approx(21.6666666667 / 10.0, rel=1e-9)
+    assert carpet.M_minus_P / hard.M_minus_P == pytest.approx(ratio, rel=1e-7)
+    assert res.design["phi_x"] < 0 and res.design["L_ey"] - TABLE_II.r_w * res.design["sigma"] > 0.02
+
+    # without a lateral trail (L_ey = 0, the default problem) one push location cannot serve both
+    base = optimise(free=("phi_x", "phi_y", "sigma", "b_P"), regularisation=0.0, starts=4)
+    assert base.success, base.message
+    assert base.sum_M_P_sq == pytest.approx(1.25781, abs=1e-4)
+    assert [s.M_P for s in base.scenarios] == pytest.approx([-0.76771, 0.81758], abs=1e-4)
+    assert base.b_P == pytest.approx(TABLE_II.b_r1, abs=1e-9)
+    cant_only = optimise(free=("phi_x", "b_P"), regularisation=0.0, starts=2)
+    assert cant_only.sum_M_P_sq == pytest.approx(5.95675, abs=1e-4)
+
+
+# --- (c) the NLP against the independent root solve -------------------------------------------------
+@pytest.mark.parametrize("curvatures", [(0.0,), (-0.4, 0.0, 0.4)])
+def test_optimum_M_P_matches_solve_steady(curvatures):
+    res = optimise(curvatures=curvatures, starts=3)
+    assert res.success, res.message
+    assert len(res.scenarios) == 2 * len(curvatures)
+    for s in res.scenarios:
+        ref = _steady(res.params, s.surface, s.curvature, b_P=s.b_P)
+        assert abs(ref.M_P - s.M_P) <= 1e-8
+        assert abs(ref.F_P - s.F_P) <= 1e-8 and abs(ref.F_t - s.F_t) <= 1e-8
+        assert s.stable and ref.branch == "trailing"
+    assert res.verification_error <= 1e-8
+
+
+def test_default_problem_converges_and_saves_a_design(tmp_path):
+    res = optimise()        # its wall time is a benchmark figure (castor-casadi bench), not a test
+    assert res.success, res.message
+    assert {"phi_y = -0.2 (lower bound)", "sigma = -0.2 (lower bound)"} <= set(res.active)
+    path = tmp_path / "optimum.toml"
+    res.params.save_toml(path)
+    assert Parameters.from_toml(path) == res.params
+
+
+# --- (d) clear refusals -----------------------------------------------------------------------------
+def test_unknown_free_variable_is_refused():
+    with pytest.raises(ParameterError, match=r"free variable 'phi_z' is unknown; allowed: phi_x, .*b_P"):
+        optimise(free=("phi_x", "phi_z"))
+
+
+def test_lower_bound_above_upper_bound_is_refused():
+    with pytest.raises(ParameterError, match=r"bounds of phi_x: lower 0\.1 rad > upper -0\.1 rad"):
+        optimise(bounds={"phi_x": (0.1, -0.1)})
+
+
+def test_bounds_outside_the_admissible_range_are_refused():
+    with pytest.raises(ParameterError, match=r"bounds \[-0\.1, 0\.0\] m of L_df leave the admissible "
+                                             r"range \(0, inf\) m"):
+        optimise(free=("phi_x", "L_df", "b_P"), bounds={"L_df": (-0.1, 0.0)})
+
+
+def test_bar_shorter_than_the_rear_wheel_is_refused():
+    with pytest.raises(ParameterError, match=r"bar_length = 0\.2 m is shorter than b_r1 = 0\.28 m"):
+        optimise(bar_length=0.2)
+
+
+def test_bounds_for_a_fixed_or_unknown_name_are_refused():
+    with pytest.raises(ParameterError, match=r"bounds given for 'a_f1'.*allowed: phi_x"):
+        optimise(bounds={"a_f1": (0.3, 0.5)})
+
+
+def test_unknown_objective_surface_and_push_mode_are_refused():
+    with pytest.raises(ParameterError, match=r"objective = 'fastest'; allowed: free_moment, shortest_bar"):
+        optimise(objective="fastest")
+    with pytest.raises(ParameterError, match=r"surface = 'ice' is unknown; allowed: hard, carpet"):
+        optimise(surfaces=("hard", "ice"))
+    with pytest.raises(ParameterError, match=r"push = 'both'; allowed: shared, per_scenario"):
+        optimise(push="both")
+
+
+def test_unattainable_constraint_fails_with_a_message():
+    """F_P in a straight line is 21.67 N on carpet whatever the castor: max_F_P = 15 N is infeasible."""
+    res = optimise(max_F_P=15.0, starts=2)
+    assert not res.success and res.status == "Infeasible_Problem_Detected"
+    assert "FAILED" in res.message and all(not o.success for o in res.starts)
+
+
+# --- (e) multi-start ----------------------------------------------------------------------------------
+def test_multi_start_reports_every_start():
+    res = optimise(starts=5)
+    assert [o.index for o in res.starts] == list(range(5))
+    assert res.starts[0].initial == {"phi_x": 0.0, "phi_y": 0.0, "sigma": 0.0}
+    assert len({tuple(o.initial.values()) for o in res.starts}) == 5          # spread, no duplicates
+    for o in res.starts:
+        assert o.status and o.iterations > 0 and o.objective is not None
+    best = min(o.objective for o in res.starts if o.success)
+    assert res.objective == pytest.approx(best, abs=1e-12)
+    given = optimise(starts=[{"phi_x": 0.1}, {"phi_x": -0.1, "sigma": 0.05}])
+    assert [o.initial for o in given.starts] == [{"phi_x": 0.1, "phi_y": 0.0, "sigma": 0.0},
+                                                 {"phi_x": -0.1, "phi_y": 0.0, "sigma": 0.05}]
+    with pytest.raises(ParameterError, match="'L_ey' is not a free design variable"):
+        optimise(starts=[{"L_ey": 0.01}])
+
+
+# --- designer constraints -------------------------------------------------------------------------------
+def test_max_lateral_force_is_respected_and_reported_active():
+    res = optimise(max_F_t=8.0, starts=3)
+    assert res.success, res.message
+    assert max(abs(s.F_t) for s in res.scenarios) <= 8.0 + 1e-9
+    assert any("max_F_t (active)" in a for a in res.active)
+    assert res.sum_M_P_sq > 1.2578        # tighter than the unconstrained optimum
+
+
+@pytest.mark.parametrize("method", ["slope", "sampled"])
+def test_preferred_orientation_sector(method):
+    """A positive rake turns the preferred static orientation backwards (delta ~ pi, Section VII-C):
+    with sigma = 0 (Eq. 11 holds) a preferred orientation within +-pi/2 and a rake >= 0.05 rad is
+    infeasible. (With sigma free it is not: a bank of 0.2 rad and a cant of 0.106 rad bring the preferred
+    orientation of a 0.05 rad rake round to pi/2.)"""
+    sector = (-math.pi / 2, math.pi / 2)
+    assert static_profile(TABLE_II.with_(phi_x=0.05, phi_y=0.1))["preferred"] > math.pi / 2
+    assert static_profile(TABLE_II.with_(phi_x=0.05))["preferred"] == pytest.approx(math.pi / 2, abs=1e-6)
+    assert static_profile(TABLE_II)["preferred"] is None                  # upright: no preference
+    # the thesis design's free moment on both floors, but the castor must not prefer to point backwards
+    res = optimise(TABLE_II.with_(phi_x=0.05), free=("phi_x", "phi_y", "b_P"), preferred_sector=sector,
+                   sector_method=method, starts=2)
+    assert res.success, res.message
+    prof = static_profile(res.params, 3600)
+    assert res.preferred_delta == pytest.approx(prof["preferred"], abs=1e-6)
+    assert sector[0] - 1e-6 <= res.preferred_delta <= sector[1] + 1e-6
+    free_opt = optimise(TABLE_II.with_(phi_x=0.05), free=("phi_x", "phi_y", "b_P"), starts=2)
+    assert free_opt.design["phi_y"] > 0.1                                 # unconstrained: rake forward
+    assert res.sum_M_P_sq > free_opt.sum_M_P_sq
+    assert res.design["phi_y"] == pytest.approx(0.0, abs=1e-5)            # the sector edge is active
+    bad = optimise(free=("phi_x", "phi_y", "b_P"), preferred_sector=sector, sector_method=method,
+                   bounds={"phi_y": (0.05, 0.2)}, starts=2)
+    assert not bad.success and "FAILED" in bad.message
+
+
+def test_max_height_change_of_D_over_a_swivel_turn():
+    res = optimise(max_dz_D=0.002, starts=3)
+    assert res.success, res.message
+    assert res.dz_D <= 0.002 * 1.01           # sampled on 36 angles; 720-sample check within 1 %
+    assert any("max_dz_D (active)" in a for a in res.active)
+    assert swivel_grid(4) == pytest.approx([0, math.pi / 2, math.pi, 3 * math.pi / 2])
+
+
+def test_weighted_scenarios_and_reverse_motion():
+    res = optimise(scenarios=[Scenario("hard", 0.0, 3.0), Scenario("carpet", 0.2, 1.0)], starts=2)
+    assert res.success and [s.weight for s in res.scenarios] == [3.0, 1.0]
+    rev = optimise(TABLE_II.with_(v_wc=-0.8), free=("phi_x", "b_P"), starts=2)
+    assert rev.success, rev.message
+    for s in rev.scenarios:
+        ref = _steady(rev.params, s.surface, b_P=s.b_P)
+        assert ref.branch == "trailing" and abs(ref.M_P - s.M_P) <= 1e-8
+
+
+# --- CLI --------------------------------------------------------------------------------------------------
+def test_cli_json_and_design_file(tmp_path, capsys):
+    out = tmp_path / "opt"
+    rc = main(["optimise", "--json", "--out", str(out), "--save", str(tmp_path / "d.toml"), "--starts", "2"])
+    assert rc == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {"phi_x", "phi_y", "sigma", "b_P", "objective", "status", "scenarios", "starts"} <= set(data)
+    assert {"surface", "curvature", "M_P", "F_P", "F_t"} <= set(data["scenarios"][0])
+    assert len(data["starts"]) == 2 and data["status"] == "Solve_Succeeded"
+    assert (out / "optimise.png").stat().st_size > 10000
+    design = Parameters.from_toml(out / "optimum.toml")
+    assert design == Parameters.from_toml(tmp_path / "d.toml")
+    assert design.phi_x == pytest.approx(data["phi_x"], abs=1e-15) and design.b_P == data["b_P"]
+    assert main(["params", "--config", str(out / "optimum.toml")]) == 0
+
+
+def test_cli_refuses_unknown_free_name(tmp_path, capsys):
+    assert main(["optimise", "--free", "phi_x,phi_q", "--out", str(tmp_path)]) == 2
+    assert "free variable 'phi_q' is unknown" in capsys.readouterr().err

@@ -8,7 +8,7 @@ import sys
 from .parameters import ParameterError
 
 #: subcommand modules in castor_casadi/commands/
-COMMANDS = ["simulate", "steady", "static", "params"]
+COMMANDS = ["simulate", "steady", "static", "params", "optimise", "codegen", "bench"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -69,9 +69,17 @@ class Simulator:
         Y, p, dt = ca.SX.sym("Y", 2 * N_Q), ca.SX.sym("p", m.p.numel()), ca.SX.sym("dt")
         qdd, _ = m["rhs"](Y[:N_Q], Y[N_Q:], p)
         # time is scaled to [0, 1] so that one integrator serves every output interval length
-        dae = {"x": Y, "p": ca.vertcat(p, dt), "ode": dt * ca.vertcat(Y[N_Q:], qdd)}
-        self.integrator = ca.integrator("castor_ode", "cvodes", dae, 0.0, 1.0,
-                                        {"reltol": rtol, "abstol": atol, "max_num_steps": 100000})
+        ode = dt * ca.vertcat(Y[N_Q:], qdd)
+        opts = {"reltol": rtol, "abstol": atol, "max_num_steps": 100000}
+        oracle = _ode_function(m, f"castor_ode_{caregiver}_{rolling}_{method}", Y, ca.vertcat(p, dt), ode)
+        #: "c": CVODES evaluates the ODE and its Jacobian (d/dY) in compiled generated C; "vm": in
+        #: CasADi's virtual machine (no compiler, or CASTOR_CASADI_BACKEND=vm)
+        self.backend = "vm" if oracle is None else "c"
+        if oracle is None:
+            dae = {"x": Y, "p": ca.vertcat(p, dt), "ode": ode}
+            self.integrator = ca.integrator("castor_ode", "cvodes", dae, 0.0, 1.0, opts)
+        else:
+            self.integrator = ca.integrator("castor_ode", "cvodes", oracle, 0.0, 1.0, opts)
 
     # --- Appendix F.E --------------------------------------------------------------------------
     def violation(self, q, qd, p) -> float:
@@ -151,6 +159,57 @@ class Simulator:
                                 caregiver=self.caregiver, reached_steady=reached, projections=projections,
                                 max_violation=max_violation,
                                 energy=np.array(energies) if record_energy else None)
+
+
+def _ode_function(m, name, Y, p, ode):
+    """The ODE as compiled C with its Jacobian d ode/d Y (``jac_<name>`` in the same library), in
+    CasADi's DAE signature (t, x, z, p, u) -> (ode, alg, quad, zero); None for the virtual machine.
+
+    The ODE is the model's own SX (so CVODES sees the same right-hand side as with the VM). The Jacobian
+    is formulated for the compiler rather than by AD through the symbolic 12x12 solve of Eq. 51: with
+    A = [[M_bar, C_q^T], [C_q, 0]], b = (f, -C_qq q_dot) and s = (q_dd, lambda) = A^-1 b,
+    d s/d Y = -A^-1 d(A s - b)/d Y at fixed s, with A^-1 applied by a numerical QR in the C. Same values
+    (to rounding) as AD, half the operations and a fifth of the compile time.
+
+    p (parameters and interval length) is declared not differentiable: CVODES needs d ode/d Y only. The
+    compiled integrator therefore has no parameter sensitivities; CASTOR_CASADI_BACKEND=vm has."""
+    from .backend import backend, compiled
+    if backend() == "vm":
+        return None
+    if name in _ODE_FUNCTIONS:
+        return _ODE_FUNCTIONS[name]
+    empty = ca.SX(0, 1)
+    no_p = {"is_diff_in": [False, True, False, False, False]}
+    f = ca.Function(name, [ca.SX.sym("t"), Y, ca.SX.sym("z", 0), p, ca.SX.sym("u", 0)],
+                    [ode, empty, empty, empty], ca.dyn_in(), ca.dyn_out(), {"cse": True, **no_p})
+    ext = compiled(f, jacobian=_ode_jacobian(m, f))
+    _ODE_FUNCTIONS[name] = None if ext is f else ext
+    return _ODE_FUNCTIONS[name]
+
+
+def _ode_jacobian(m, f: ca.Function) -> ca.Function:
+    """``jac_<name>`` of the ODE function f (signature of ``f.jacobian()``), see `_ode_function`."""
+    n_p, n_c = m.p.numel(), m.n_c
+    Y, p, s = ca.SX.sym("Y", 2 * N_Q), ca.SX.sym("p", n_p), ca.SX.sym("s", N_Q + n_c)
+    q, qd = Y[:N_Q], Y[N_Q:]
+    C_q = m["C_q"](q, p)
+    A = ca.blockcat([[m["M_bar"](q, p), C_q.T], [C_q, ca.SX.zeros(n_c, n_c)]])
+    b = ca.vertcat(m["f"](q, qd, p), -m["Cqq_qd"](q, qd, p))
+    Ab = ca.Function(f"{f.name()}_A_b", [Y, p], [A, b], {"cse": True})
+    dr = ca.Function(f"{f.name()}_dr", [Y, p, s], [ca.jacobian(A @ s - b, Y)], {"cse": True})
+    ref = f.jacobian()                                   # for the exact signature and sparsities
+    ins = [ca.MX.sym(ref.name_in(i), ref.sparsity_in(i)) for i in range(ref.n_in())]
+    Ym, pm = ins[f.index_in("x")], ins[f.index_in("p")]
+    A_m, b_m = Ab(Ym, pm[:n_p])
+    sol = ca.solve(A_m, b_m, "qr")
+    dsol = -ca.solve(A_m, ca.densify(dr(Ym, pm[:n_p], sol)), "qr")
+    J = pm[n_p] * ca.vertcat(ca.horzcat(ca.MX(N_Q, N_Q), ca.MX.eye(N_Q)), dsol[:N_Q, :])
+    outs = [ca.project(J, ref.sparsity_out(i)) if ref.name_out(i) == "jac_ode_x" else ca.MX(ref.sparsity_out(i))
+            for i in range(ref.n_out())]
+    return ca.Function(ref.name(), ins, outs, ref.name_in(), ref.name_out())
+
+
+_ODE_FUNCTIONS: dict = {}
 
 
 def simulate(params: Parameters, caregiver="constraint", rolling="exact", **kwargs) -> SimulationResult:

@@ -1,0 +1,18 @@
+"""`castor-casadi codegen`: write the model as embeddable C99 (castor_model.c, castor_model.h)."""
+from __future__ import annotations
+
+import importlib
+
+
+def add_parser(sub):
+    p = sub.add_parser("codegen", help="write the generated C (castor_model.c/.h) into a folder")
+    p.add_argument("--out", default="generated", help="output folder (default generated/)")
+    return p
+
+
+def run(args) -> int:
+    # codegen is a top-level package installed beside castor_casadi (pyproject); imported on use only
+    generate = importlib.import_module("codegen.generate").generate
+    for path in generate(args.out):
+        print(f"wrote {path}")
+    return 0

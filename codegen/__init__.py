@@ -1,0 +1,8 @@
+"""Generated C of the castor_casadi model: ``generate(out_dir)`` writes castor_model.c and castor_model.h.
+
+``python -m codegen [--out DIR]`` or ``castor-casadi codegen [--out DIR]`` (default: generated/).
+See docs/generated_c.md.
+"""
+from .generate import generate
+
+__all__ = ["generate"]

@@ -1,0 +1,368 @@
+"""Generated C (codegen/, generated/) and the compiled backend.
+
+- generated/castor_model.c compiles as strict C99 (-Wall -Wextra -Werror -pedantic) and holds no dynamic
+  memory and no mutable static data;
+- generated/example.c builds (Makefile, and with AddressSanitizer + UBSan) and runs clean, and every number
+  it prints equals the Python package's (the same Functions in CasADi's VM) to 1e-12, normwise relative;
+- generated/ is up to date: regenerating in a fresh process gives the same bytes;
+- `backend.compiled` equals the VM at seeded random inputs (rtol = atol = 1e-12), including the
+  simulator's compiled ODE;
+- `castor-casadi bench --quick` runs and prints its sections (no timing is asserted).
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from castor_casadi import backend
+from castor_casadi.constraints import CONSTRAINT_NAMES
+from castor_casadi.kinematics import N_Q, Q_NAMES
+from castor_casadi.model import model
+from castor_casadi.parameters import P_NAMES, Parameters
+from castor_casadi.steady_state import OUT_NAMES, R_NAMES, W_NAMES, steady_functions
+from conftest import random_design
+
+ROOT = Path(__file__).resolve().parents[1]
+GEN = ROOT / "generated"
+SOURCES = ("castor_model.c", "castor_model.h")
+GCC = shutil.which("gcc")
+MAKE = shutil.which("make")
+needs_gcc = pytest.mark.skipif(GCC is None, reason="gcc not found: the generated C cannot be compiled")
+needs_make = pytest.mark.skipif(GCC is None or MAKE is None, reason="gcc or make not found")
+RTOL = 1e-12
+
+
+def _env():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    return env
+
+
+def _text(name):
+    return (GEN / name).read_text()
+
+
+# --- the files themselves --------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def regenerated(tmp_path_factory):
+    """generated/ written again by `python -m codegen` in a fresh process."""
+    out = tmp_path_factory.mktemp("regenerated")
+    subprocess.run([sys.executable, "-m", "codegen", "--out", str(out)], check=True, cwd=ROOT, env=_env(),
+                   capture_output=True, text=True)
+    return out
+
+
+def test_generated_is_up_to_date(regenerated):
+    version = re.search(r"CasADi (\S+),", _text("castor_model.c").splitlines()[0]).group(1)
+    if version != ca.__version__:
+        pytest.skip(f"generated/ was written by CasADi {version}, this is {ca.__version__}")
+    for name in SOURCES:
+        assert (regenerated / name).read_bytes() == (GEN / name).read_bytes(), \
+            f"generated/{name} is stale: run `python -m codegen` (or `castor-casadi codegen`)"
+
+
+def test_cli_codegen_writes_the_same_files(tmp_path, regenerated, capsys):
+    from castor_casadi.cli import main
+    assert main(["codegen", "--out", str(tmp_path)]) == 0
+    assert "castor_model.h" in capsys.readouterr().out
+    for name in SOURCES:
+        assert (tmp_path / name).read_bytes() == (regenerated / name).read_bytes(), name
+
+
+def test_identity_line_and_determinism():
+    c_text, h_text = _text("castor_model.c"), _text("castor_model.h")
+    first = c_text.splitlines()[0]
+    assert h_text.splitlines()[0] == first
+    m = re.fullmatch(r"/\* codegen/generate\.py: CasADi [\d.]+, model sha256 ([0-9a-f]{64}) \*/", first)
+    assert m, first
+    body = c_text.split("\n", 1)[1]
+    assert hashlib.sha256(body.encode()).hexdigest() == m.group(1)
+    assert f'#define CASTOR_MODEL_SHA256 "{m.group(1)}"' in h_text
+    for text in (c_text, h_text):
+        assert not re.search(r"\b(19|20)\d\d-\d\d-\d\d\b|\d\d:\d\d:\d\d", text), "timestamp"
+        assert not re.search(r"(/home/|/root/|/tmp/|/work/|[A-Z]:\\\\)", text), "absolute path"
+
+
+def _code(text):
+    """C text without comments and string literals."""
+    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
+    text = re.sub(r"//[^\n]*", " ", text)
+    return re.sub(r'"(\\.|[^"\\])*"', '""', text)
+
+
+def test_no_dynamic_memory_and_no_mutable_static_data():
+    for name in SOURCES:
+        code = _code(_text(name))
+        assert not re.search(r"\b(malloc|calloc|realloc|free|alloca)\s*\(", code), name
+        assert "stdlib.h" not in code, name
+        for line in code.splitlines():
+            if not re.search(r"\bstatic\b", line):
+                continue
+            const_data = re.match(r"\s*static\s+const\b", line)
+            function = re.match(r"\s*static\s+(inline\s+)?[A-Za-z_][\w\s\*]*\b\w+\s*\([^;=]*\)\s*\{?\s*$", line)
+            assert const_data or function, f"{name}: mutable static: {line.strip()}"
+    # the example follows the same rules
+    assert not re.search(r"\b(malloc|calloc|realloc|free)\s*\(", _code(_text("example.c")))
+
+
+def test_all_symbols_are_prefixed():
+    code = _code(_text("castor_model.c"))
+    exported = re.findall(r"^CASADI_SYMBOL_EXPORT [^(]*?\b(\w+)\(", code, re.M)
+    assert exported and all(s.startswith("castor_") for s in exported)
+    # non-static file-scope functions (the helpers CasADi defines) go through CASADI_PREFIX
+    prefixed = re.findall(r"^#define (casadi_\w+) CASADI_PREFIX\(\w+\)$", code, re.M)
+    assert "CASADI_PREFIX(ID) castor_model_ ## ID" in code
+    for f in re.findall(r"^casadi_real (casadi_\w+)\(", code, re.M):
+        assert f in prefixed, f
+
+
+def test_header_layouts_match_python():
+    defines = dict(re.findall(r"^#define (CASTOR_\w+) (\d+)\b", _text("castor_model.h"), re.M))
+    for group, names in (("P", P_NAMES), ("Q", Q_NAMES), ("LAMBDA", CONSTRAINT_NAMES["constraint"]),
+                         ("W", W_NAMES), ("R", R_NAMES), ("OUT", OUT_NAMES)):
+        assert int(defines[f"CASTOR_N_{group}"]) == len(names), group
+        for i, n in enumerate(names):
+            assert int(defines[f"CASTOR_{group}_{re.sub('[^A-Z0-9]+', '_', n.upper())}"]) == i, (group, n)
+    assert int(defines["CASTOR_FREE_N_LAMBDA"]) == len(CONSTRAINT_NAMES["free"])
+    assert int(defines["CASTOR_P_PHI_X"]) == P_NAMES.index("phi_x")
+    assert int(defines["CASTOR_OUT_F_T"]) == OUT_NAMES.index("F_t")
+
+
+# --- compiling and running the C ---------------------------------------------------------------------
+@needs_gcc
+def test_generated_c_compiles_as_strict_c99(tmp_path):
+    cmd = [GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-c",
+           str(GEN / "castor_model.c"), "-o", str(tmp_path / "castor_model.o")]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert res.stderr == ""
+
+
+@pytest.fixture(scope="module")
+def example_run(tmp_path_factory):
+    """generated/example.c and castor_model.c built with AddressSanitizer and UBSan, and run."""
+    if GCC is None:
+        pytest.skip("gcc not found")
+    exe = tmp_path_factory.mktemp("example") / "example"
+    cmd = [GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O0", "-g", "-fno-omit-frame-pointer",
+           "-fsanitize=address,undefined", "-fno-sanitize-recover=all", str(GEN / "example.c"),
+           str(GEN / "castor_model.c"), "-o", str(exe), "-lm"]
+    build = subprocess.run(cmd, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr[-3000:]
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1",
+               UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    return subprocess.run([str(exe)], capture_output=True, text=True, env=env, timeout=120)
+
+
+def parse(stdout: str) -> dict:
+    out = {}
+    for line in stdout.splitlines():
+        label, *values = line.split()
+        if label == "sha256":
+            out[label] = values[0]
+        elif label in ("M_bar", "C_q"):
+            r, c = int(values[0]), int(values[1])
+            out[label] = np.array(values[2:], float).reshape(r, c)
+        else:
+            out[label] = np.array(values, float)
+    return out
+
+
+@needs_gcc
+def test_example_runs_clean_under_sanitizers(example_run):
+    assert example_run.returncode == 0, example_run.stderr[-3000:]
+    assert example_run.stderr == "", example_run.stderr[-3000:]
+    assert "rk4_10" in example_run.stdout
+
+
+def _close(label, got, want, scale=None):
+    """|got - want| <= 1e-12 * max(|want|_inf, 1): relative to the size of the whole vector or matrix."""
+    want = np.asarray(want, float).reshape(np.shape(got))
+    scale = max(np.abs(want).max(), 1.0) if scale is None else scale
+    err = np.abs(got - want).max()
+    assert err <= RTOL * scale, f"{label}: max |C - Python| = {err:.3e} (scale {scale:.3g})"
+
+
+@needs_gcc
+def test_example_numbers_equal_the_python_package(example_run, monkeypatch):
+    assert example_run.returncode == 0, example_run.stderr[-2000:]
+    got = parse(example_run.stdout)
+    assert got["sha256"] == re.search(r'CASTOR_MODEL_SHA256 "(\w+)"', _text("castor_model.h")).group(1)
+    params = Parameters.table_ii(phi_x=0.1, r_turn=2)
+    p = params.to_vector()
+    np.testing.assert_array_equal(got["p"], p)            # the example's p is exactly the Table II chair
+    s = steady_functions()
+    w = s["steady_solve_behind"](p).full().ravel()
+    _close("steady_w", got["steady_w"], w)
+    _close("steady_outputs", got["steady_outputs"], s["steady_outputs"](w, p).full())
+    v, kappa = params.v_wc, params.kappa
+    q = np.array([0, 0, 0, 0, w[0], w[1]])
+    qd = np.array([v, 0, v * kappa, w[2], 0, 0])
+    _close("q_steady", got["q_steady"], q)
+    _close("qd_steady", got["qd_steady"], qd)
+    m, mf = model("constraint"), model("free")
+    _close("M_bar", got["M_bar"], m["M_bar"](q, p).full())
+    _close("f", got["f"], m["f"](q, qd, p).full())
+    _close("C_q", got["C_q"], m["C_q"](q, p).full())
+    _close("Cqq_qd", got["Cqq_qd"], m["Cqq_qd"](q, qd, p).full())
+    _close("C", got["C"], m["C"](q, qd, p).full(), scale=1.0)
+    qdd, lam = m["rhs"](q, qd, p)
+    _close("rhs_qdd", got["rhs_qdd"], qdd.full())
+    _close("rhs_lam", got["rhs_lam"], lam.full())
+    _close("reactions", got["reactions"], m["reactions"](q, qd, p).full())
+    qdd, lam = mf["rhs"](q, qd, p)
+    _close("free_rhs_qdd", got["free_rhs_qdd"], qdd.full())
+    _close("free_rhs_lam", got["free_rhs_lam"], lam.full())
+
+    # the simulation's projected initial state, then 10 RK4 steps of 1 ms with the VM's rhs
+    from castor_casadi.simulation import Simulator
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "vm")      # the projection only; no compile needed
+    q0, qd0 = Simulator().initial_state(params)
+    _close("q0", got["q0"], q0)
+    _close("qd0", got["qd0"], qd0)
+
+    def deriv(Y):
+        return np.concatenate([Y[N_Q:], m["rhs"](Y[:N_Q], Y[N_Q:], p)[0].full().ravel()])
+
+    Y, h = np.concatenate([q0, qd0]), 1e-3
+    for k in range(1, 11):
+        k1 = deriv(Y)
+        k2 = deriv(Y + 0.5 * h * k1)
+        k3 = deriv(Y + 0.5 * h * k2)
+        k4 = deriv(Y + h * k3)
+        Y = Y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        _close(f"rk4_{k}", got[f"rk4_{k}"], Y)
+    _close("rk4_C", got["rk4_C"], m["C"](Y[:N_Q], Y[N_Q:], p).full(), scale=1.0)
+
+
+@needs_make
+def test_makefile_builds_library_and_example(tmp_path, example_run):
+    build = tmp_path / "build"
+    res = subprocess.run([MAKE, "-s", "--no-print-directory", "-C", str(GEN), f"BUILD={build}", "CC=gcc",
+                          "CFLAGS=-std=c99 -O0 -Wall -Wextra -Werror -pedantic", "run"],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert (build / "libcastor_model.a").exists() and (build / "example").exists()
+    ours, sanitized = parse(res.stdout), parse(example_run.stdout)
+    for label, value in sanitized.items():
+        if label != "sha256":
+            _close(label, ours[label], value, scale=1.0 if label in ("C", "rk4_C") else None)
+
+
+# --- the compiled backend ----------------------------------------------------------------------------
+def _random_inputs(rng, f: ca.Function):
+    values = []
+    for i in range(f.n_in()):
+        name, n = f.name_in(i), f.nnz_in(i)
+        if name == "p":
+            values.append(random_design(rng).to_vector())
+        elif name == "q":
+            values.append(np.array([rng.normal(), rng.normal(), rng.uniform(-3, 3), rng.uniform(-3, 3),
+                                    rng.uniform(-3, 3), rng.uniform(-0.35, -0.2)]))
+        elif name == "w":                   # near a steady root: delta, z_D, theta_dot, lambdas
+            values.append(np.concatenate([[rng.uniform(-0.5, 0.5), rng.uniform(-0.3, -0.25),
+                                           rng.uniform(-10, 10)], rng.normal(scale=50, size=n - 3)]))
+        else:
+            values.append(rng.normal(size=n))
+    return values
+
+
+def _assert_same(label, a, b):
+    a, b = np.asarray(a.full() if hasattr(a, "full") else a), np.asarray(b.full() if hasattr(b, "full") else b)
+    np.testing.assert_allclose(a, b, rtol=RTOL, atol=RTOL, err_msg=label)
+
+
+@needs_gcc
+def test_compiled_equals_vm(rng, monkeypatch):
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "c")
+    s = steady_functions()
+    functions = [model("constraint")[n] for n in ("M_bar", "C_q", "f", "Cqq_qd", "C", "rhs", "reactions")]
+    functions += [model("free")["rhs"], s["steady_residual"], s["steady_jacobian"], s["steady_outputs"],
+                  s["steady_point_behind"], s["steady_point_ahead"]]
+    for f in functions:
+        fc = backend.compiled(f)
+        assert fc is not f and fc.class_name() == "External", f.name()
+        for _ in range(5):
+            args = _random_inputs(rng, f)
+            for i, (a, b) in enumerate(zip(fc(*args) if f.n_out() > 1 else [fc(*args)],
+                                           f(*args) if f.n_out() > 1 else [f(*args)])):
+                _assert_same(f"{f.name()} output {i}", a, b)
+
+
+@needs_gcc
+def test_simulator_ode_compiled_equals_vm(rng, monkeypatch):
+    """The simulator's compiled ODE equals the model's SX (1e-12); its hand-formulated Jacobian equals
+    AD's to rounding (1e-9 relative: a QR solve with A versus the symbolic solve); one integration
+    interval agrees with the VM integrator."""
+    from castor_casadi import simulation
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "c")
+    sim = simulation.Simulator()
+    assert sim.backend == "c"
+    ext = simulation._ODE_FUNCTIONS["castor_ode_constraint_exact_tmt"]
+    m = sim.m
+    Y, p = ca.SX.sym("Y", 2 * N_Q), ca.SX.sym("p", m.p.numel() + 1)
+    qdd, _ = m["rhs"](Y[:N_Q], Y[N_Q:], p[:-1])
+    ode = p[-1] * ca.vertcat(Y[N_Q:], qdd)
+    ref = ca.Function("ref", [Y, p], [ode, ca.jacobian(ode, Y)])
+    for _ in range(5):
+        y = np.concatenate(_random_inputs(rng, m["C"])[:2])
+        pp = np.concatenate([random_design(rng).to_vector(), [rng.uniform(1e-3, 0.1)]])
+        got = ext(0, y, [], pp, [])[0]
+        want, J = ref(y, pp)
+        _assert_same("ode", got, want)
+        jac = ext.jacobian()(0, y, [], pp, [], got, [], [], [])[1].full()
+        np.testing.assert_allclose(jac, J.full(), rtol=0, atol=1e-9 * max(1.0, np.abs(J.full()).max()))
+    params = Parameters.table_ii(phi_x=0.1, r_turn=2)
+    q, qd = sim.initial_state(params)
+    x0, P = np.concatenate([q, qd]), np.concatenate([params.to_vector(), [0.01]])
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "vm")
+    vm = simulation.Simulator()
+    assert vm.backend == "vm"
+    a = sim.integrator(x0=x0, p=P)["xf"].full()
+    b = vm.integrator(x0=x0, p=P)["xf"].full()
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+
+
+def test_backend_vm_forces_the_virtual_machine(monkeypatch):
+    f = model()["M_bar"]
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "vm")
+    assert backend.compiled(f) is f
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "gpu")
+    with pytest.raises(ValueError, match="allowed: c, vm"):
+        backend.compiled(f)
+
+
+def test_fallback_notice_appears_once(monkeypatch, capsys):
+    monkeypatch.setenv("CASTOR_CASADI_BACKEND", "c")
+    monkeypatch.setattr(backend, "compiler", lambda: None)
+    monkeypatch.setattr(backend, "_noticed", False)
+    monkeypatch.setattr(backend, "_memo", {})
+    m = model()
+    assert backend.compiled(m["M_bar"]) is m["M_bar"]
+    assert backend.compiled(m["f"]) is m["f"]
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "virtual machine" in err, err
+
+
+# --- the benchmark command ---------------------------------------------------------------------------
+@needs_gcc
+def test_bench_quick_prints_its_sections(capsys):
+    from castor_casadi.commands import bench
+    assert bench.run(argparse.Namespace(repeat=1, quick=True, no_sympy=False)) == 0
+    out = capsys.readouterr().out
+    for heading in ("Full set (M_bar, C_q, f, Cqq_qd)", "generated C, mapped (per state)",
+                    "generated C, one Python call", "CasADi VM, mapped (per state)", "sympy lambdify",
+                    "VM / C", "Steady state", "solve_steady, one call", "sweep over 1000 curvatures",
+                    "integrate to |delta_dot| < 0.01 rad/s", "integrate / sweep per point",
+                    "Simulation integrator (CVODES", "ratio VM / C"):
+        assert heading in out, heading

@@ -55,5 +55,5 @@ def constraint_jacobians(k: Kinematics, P, caregiver: str, rolling: str):
     C_h = holonomic(k)
     C_nh = nonholonomic(k, P, caregiver, rolling)
     C_q = ca.vertcat(ca.jacobian(C_h, k.q), ca.jacobian(C_nh, k.qd))
-    Cqq_qd = ca.jacobian(C_q @ k.qd, k.q) @ k.qd
+    Cqq_qd = ca.jtimes(C_q @ k.qd, k.q, k.qd)            # Jacobian(C_q qd, q) qd, forward mode
     return C_h, C_nh, C_q, Cqq_qd

@@ -83,7 +83,7 @@ def lagrange(k: Kinematics, P, Q_nc):
     L = kinetic_energy(k, P) - potential_energy(k, P)
     dL_dqd = ca.gradient(L, k.qd)
     M = ca.jacobian(dL_dqd, k.qd)
-    f = Q_nc + ca.gradient(L, k.q) - ca.jacobian(dL_dqd, k.q) @ k.qd
+    f = Q_nc + ca.gradient(L, k.q) - ca.jtimes(dL_dqd, k.q, k.qd)
     return M, f
 
 
@@ -108,7 +108,7 @@ def tmt(k: Kinematics, P, Q_nc):
     f = Q
     for xdot, Mi, rotational in blocks:
         T_q = ca.jacobian(xdot, k.qd)                                         # A.140
-        conv = ca.jacobian(T_q @ k.qd, k.q) @ k.qd                             # A.141, A.143
+        conv = ca.jtimes(T_q @ k.qd, k.q, k.qd)                                # A.141, A.143
         F_i = -ca.cross(xdot, Mi @ xdot) if rotational else ca.SX.zeros(3)    # Euler's gyroscopic term
         M_bar += T_q.T @ Mi @ T_q
         f += T_q.T @ (F_i - Mi @ conv)

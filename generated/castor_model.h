@@ -1,4 +1,4 @@
-/* codegen/generate.py: CasADi 3.8.2, model sha256 0911259e39b1456d1ad06bcde88cd88a9fdedd9987fea524b030106ad227b8af */
+/* codegen/generate.py: CasADi 3.8.2, model sha256 3fd9e5e64c095b860ca4463671bd7dcdd55f6a4318320a0b45debbaf7c6bdfb1 */
 #ifndef CASTOR_MODEL_H
 #define CASTOR_MODEL_H
 
@@ -13,7 +13,7 @@
  *       constraint Jacobian C_q (A.118), uniform-motion mode; sz_arg 2, sz_res 1, sz_iw 0, sz_w 0
  *   castor_f: (q[6], qd[6], p[30]) -> (f[6])
  *       generalized forces incl. convective terms f (Eq. 48); sz_arg 3, sz_res 1, sz_iw 0, sz_w 0
- *   castor_Cqq_qd: (q[6], qd[6], p[30]) -> (Cqq_qd[6, 5 nz])
+ *   castor_Cqq_qd: (q[6], qd[6], p[30]) -> (Cqq_qd[6])
  *       convective constraint term C_qq q_dot (A.121); sz_arg 3, sz_res 1, sz_iw 0, sz_w 0
  *   castor_C: (q[6], qd[6], p[30]) -> (C[6])
  *       constraint residuals (holonomic; nonholonomic), Eqs. 39-44; sz_arg 3, sz_res 1, sz_iw 0, sz_w 0
@@ -60,7 +60,7 @@
  * Example: generated/example.c; build: make -C generated; docs: docs/generated_c.md.
  */
 
-#define CASTOR_MODEL_SHA256 "0911259e39b1456d1ad06bcde88cd88a9fdedd9987fea524b030106ad227b8af"
+#define CASTOR_MODEL_SHA256 "3fd9e5e64c095b860ca4463671bd7dcdd55f6a4318320a0b45debbaf7c6bdfb1"
 #define CASTOR_CASADI_VERSION "3.8.2"
 
 /* Parameter vector p (castor_casadi.parameters.P_NAMES; Table II fields with r_turn replaced by

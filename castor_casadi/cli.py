@@ -8,7 +8,7 @@ import sys
 from .parameters import ParameterError
 
 #: subcommand modules in castor_casadi/commands/
-COMMANDS = ["simulate", "steady", "static", "params", "optimise", "codegen", "bench"]
+COMMANDS = ["simulate", "steady", "static", "params", "optimise", "codegen", "bench", "study"]
 
 
 def build_parser() -> argparse.ArgumentParser:

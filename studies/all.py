@@ -1,0 +1,36 @@
+"""All simulations of Table III (1-7) and the thesis's Figures 7-12, with one REPORT.md.
+
+Objectives: reproduce Section V's protocol for every study: the exact steady state (multibody physics and
+the thesis's Eq. 23), the small-angle formulas and, for sim 1, the multibody model settled until
+|delta_dot| < 0.01 rad/s; the headline numbers of the thesis (small-angle error, range of F_P, smallest cant
+for a straight push, Appendix D) computed beside the thesis's values.
+
+States (generalized coordinates, Eq. 2; uniform-motion mode with the caregiver as a constraint):
+    x_B, y_B [m]        position of B (rear-axle centre) in N
+    zeta_z [rad]        yaw of the chair
+    theta [rad]         castor wheel spin angle
+    delta [rad]         castor swivel angle
+    z_D [m]             height of the castor connection D (z down)
+and their rates; in steady state delta and z_D are constant and (v_wc, v_wc/r_turn) is imposed.
+
+Fixed parameters: Table II (r_w = 0.095 m, r_r = 0.28 m, L_ex = 0.05 m, L_ey = 0 m, L_df = 0.175 m,
+    sigma = 0 rad, phi_y = 0 rad, a_f1 = 0.44 m, b_f1 = 0 m, b_r1 = 0.28 m, a_P = -0.1 m,
+    m_wc = 1000/9.81 kg, massless castor, g = 9.81 m/s^2, v_wc = 0.8 m/s, P_f = 1/3, b_P = 0.283 m),
+    on both floors of Table I (hard: f_rf = 0.02, f_rr = 0.005; carpet: f_rf = 0.035, f_rr = 0.015)
+    (each study's free parameters replace their Table II values).
+
+Free parameters: those of studies/sim1.py ... studies/sim7.py:
+    kappa = 1/r_turn [1/m] -1 to 1 (sims 1-6), P_f [-] 0 to 0.1 (sim 7) on the x axis; lines of
+    phi_x [rad], sigma [rad], phi_y [rad], v_wc [m/s], P_f [-]; phi_x [rad] 0 and 0.1 for sims 2-6.
+
+Usage: python studies/all.py [--out DIR] [--coarse]   (default output castor_out/study)
+"""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # run from a checkout without installing
+
+from castor_casadi.studies import main  # noqa: E402
+
+if __name__ == "__main__":
+    raise SystemExit(main("all"))

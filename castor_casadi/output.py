@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import write_atomic
+from .parameters import replace_atomic, write_atomic
 
 
 class NonFiniteResultError(ValueError):
@@ -39,7 +39,7 @@ def save_figure(fig, path, **kwargs) -> Path:
     os.close(fd)
     try:
         fig.savefig(tmp, **kwargs)
-        os.replace(tmp, path)
+        replace_atomic(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -224,6 +224,18 @@ def _check(f, value) -> None:
                              f"{_range_text(m)} (finite; {m['doc']})")
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def replace_atomic(tmp, path) -> None:
+    """Give a finished temporary file the ordinary permissions (mkstemp makes it 0600), then rename."""
+    os.chmod(tmp, 0o666 & ~_umask())
+    os.replace(tmp, path)
+
+
 def write_atomic(path, text: str) -> None:
     """Write a whole file or nothing: a temporary file in the same folder, then rename."""
     path = Path(path)
@@ -232,7 +244,7 @@ def write_atomic(path, text: str) -> None:
     try:
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
-        os.replace(tmp, path)
+        replace_atomic(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -299,16 +299,29 @@ def point_function(geo: str, swivel: str = "multibody") -> ca.Function:
     return compiled(steady_functions(swivel)[f"steady_point_{geo}"])
 
 
+SPEED_ROWS = (P_NAMES.index("kappa"), P_NAMES.index("v_wc"))
+
+
 @functools.lru_cache(maxsize=None)
-def _mapped(geo: str, swivel: str, n: int, vary: tuple) -> ca.Function:
-    """(p_base, V) -> outputs for n points, where the rows ``vary`` of p change from point to point
-    (passing only those rows keeps the Python-to-CasADi conversion small)."""
+def _mapped(geo: str, swivel: str, n: int, rows: tuple | None) -> ca.Function:
+    """Outputs for n points. ``rows=None``: input the whole p matrix; ``rows=SPEED_ROWS``: input
+    (p_base, V) with only kappa and v_wc varying, which keeps the Python-to-CasADi conversion small
+    (the usual sweep over curvatures). Either way one compiled function per branch and swivel model."""
+    if rows is None:
+        return point_function(geo, swivel).map(n, "thread", 2)
+    base, V = ca.MX.sym("p", len(P_NAMES)), ca.MX.sym("V", len(rows), n)
+    # repeat p_base inside CasADi (map's own broadcasting of an input is slow)
+    mapped = _speed_point(geo, swivel).map(n, "thread", 2)
+    return ca.Function(f"sweep_{geo}_{n}", [base, V], [mapped(ca.repmat(base, 1, n), V)])
+
+
+@functools.lru_cache(maxsize=None)
+def _speed_point(geo: str, swivel: str) -> ca.Function:
     from .backend import compiled
-    base, V = ca.SX.sym("p", len(P_NAMES)), ca.SX.sym("V", len(vary))
-    p = ca.vertcat(*[V[vary.index(i)] if i in vary else base[i] for i in range(len(P_NAMES))])
+    base, V = ca.SX.sym("p", len(P_NAMES)), ca.SX.sym("V", len(SPEED_ROWS))
+    p = ca.vertcat(*[V[SPEED_ROWS.index(i)] if i in SPEED_ROWS else base[i] for i in range(len(P_NAMES))])
     f = steady_functions(swivel)[f"steady_point_{geo}"]
-    g = ca.Function(f"steady_point_{geo}_{len(vary)}", [base, V], [f(p)])
-    return compiled(g).map(n, "thread", 2)
+    return compiled(ca.Function(f"steady_point_{geo}_kappa_v", [base, V], [f(p)]))
 
 
 def sweep(params, kappa=None, v_wc=None, branch="stable", swivel="multibody", progress=False,
@@ -333,15 +346,16 @@ def sweep(params, kappa=None, v_wc=None, branch="stable", swivel="multibody", pr
     geo = np.where((P[iv] > 0) == (branch != "leading"), "behind", "ahead")
     if branch not in BRANCHES:
         raise ValueError(f"branch = {branch!r}; allowed: {', '.join(BRANCHES)}")
-    vary = tuple(int(i) for i in np.flatnonzero(np.ptp(P, axis=1) > 0)) or (ik,)
+    rows = SPEED_ROWS if set(np.flatnonzero(np.ptp(P, axis=1) > 0)) <= set(SPEED_ROWS) else None
     with Progress("steady sweep", enabled=progress) as bar:
         done = 0
         for g in ("behind", "ahead"):
             idx = np.flatnonzero(geo == g)
             for start in range(0, idx.size, chunk):
                 sel = idx[start:start + chunk]
-                V = P[np.ix_(vary, sel)]
-                O[:, sel] = _mapped(g, swivel, sel.size, vary)(P[:, sel[0]], V).full()
+                f = _mapped(g, swivel, sel.size, rows)
+                res = f(P[:, sel]) if rows is None else f(P[:, sel[0]], P[np.ix_(rows, sel)])
+                O[:, sel] = res.full()
                 done += sel.size
                 bar.update(done / n, f"{done}/{n} points")
     out = dict(zip(OUT_NAMES, O))

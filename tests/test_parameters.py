@@ -113,3 +113,11 @@ def test_write_atomic_leaves_no_partial_file(tmp_path, monkeypatch):
         parameters.write_atomic(target, "new content\n")
     assert target.read_text() == "old\n"
     assert [f.name for f in tmp_path.iterdir()] == ["x.toml"]
+
+
+def test_written_files_have_ordinary_permissions(tmp_path):
+    from castor_casadi import parameters
+    target = tmp_path / "y.toml"
+    parameters.write_atomic(target, "x = 1\n")
+    mask = parameters._umask()
+    assert target.stat().st_mode & 0o777 == 0o666 & ~mask

@@ -24,12 +24,7 @@ Free parameters:
 
 Usage: python studies/sim6.py [--out DIR] [--coarse]   (default output castor_out/study)
 """
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # run from a checkout without installing
-
-from castor_casadi.studies import main  # noqa: E402
+from castor_casadi.studies import main
 
 if __name__ == "__main__":
     raise SystemExit(main("sim6"))

@@ -364,5 +364,6 @@ def test_bench_quick_prints_its_sections(capsys):
                     "generated C, one Python call", "CasADi VM, mapped (per state)", "sympy lambdify",
                     "VM / C", "Steady state", "solve_steady, one call", "sweep over 1000 curvatures",
                     "integrate to |delta_dot| < 0.01 rad/s", "integrate / sweep per point",
-                    "Simulation integrator (CVODES", "ratio VM / C"):
+                    "Simulation integrator (CVODES", "ratio VM / C", "generated C, in C (per state)",
+                    "Optimiser (default problem"):
         assert heading in out, heading

@@ -24,7 +24,7 @@ def test_energy_conserved_in_free_rolling():
     E = res.energy
     assert res.t[-1] == pytest.approx(5.0)
     assert np.ptp(res.q[:, 4]) > 0.1                            # the swivel really moved
-    assert np.abs(E - E[0]).max() <= 1e-7 * abs(E[0])
+    assert np.abs(E - E[0]).max() <= 1e-9 * abs(E[0])      # issue: 1e-7; measured 1.6e-10
     assert res.max_violation <= 1e-9
 
 

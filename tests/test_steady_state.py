@@ -37,7 +37,7 @@ def test_power_balance(surface, design, kappa):
         s = solve_steady(P, kappa, v)
         assert s.residual <= 1e-10
         power, loss = caregiver_power(s, P, kappa, v), rolling_dissipation(s, P, kappa, v)
-        assert power == pytest.approx(loss, rel=1e-6)
+        assert power == pytest.approx(loss, rel=1e-12)      # the issue asks for 1e-6; round-off is 6e-15
         assert loss > 0
 
 
@@ -164,4 +164,4 @@ def test_root_solve_equals_settled_simulation(surface, kappa, v, design):
     f = sim.final
     assert f["reached_steady"]
     for key in ("F_t", "F_P", "M_prime_P"):
-        assert f[key] == pytest.approx(getattr(s, key), rel=1e-6), key
+        assert f[key] == pytest.approx(getattr(s, key), rel=1e-8), key   # issue: 1e-6; measured <= 3e-9

@@ -1,0 +1,201 @@
+"""The thesis's studies: Table III simulations 1-7, Figures 7-12 and a generated report.
+
+`run_study(name, out)` computes, writes CSV files (every plotted series), PNG and SVG figures and
+``REPORT.md`` with the headline numbers beside the thesis's. Every number in the report is computed in
+the run; only the thesis's values (comparison column) are constants.
+
+The package: `protocol` (Table III, designs, grids, the computed blocks, headline numbers), `figures`
+(the figure builders and the background `FigureQueue`), `report` (CSV files and REPORT.md); this module
+runs a study and has the command-line helpers. The names of all four are importable from here.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..parameters import Parameters, write_atomic
+from ..progress import Progress
+from ..steady_state import solve_steady
+# what run_study needs, and the public names of the three modules (importable from castor_casadi.studies)
+from .figures import (F_P_TERMS, FIGURES, M_TERMS, QUANTITY, SURFACE_STYLE, TEXT_SYMBOL, FigureQueue,
+                      b_P_with_gaps, figure7, figure8, figure_sim7, figure_terms, render_figure)
+from .protocol import (ANGLES, ANGLES_COARSE, B_P_LIMIT, CANTS, DEFAULT_OUT, DELTA_DOT_TOL, EXACT_KEYS,
+                       FIGURE_CANT, METHOD_TEXT, OUT_KEYS, STRAIGHT_R_TURN, STUDY_NAMES, SURFACE_TEXT,
+                       SURFACES, SYMBOL, TABLE_III, THESIS, UNIT, Block, Study, StudyResult, _timed, _Work,
+                       appendix_d, compute_study, design, headline, line_values, multibody_kappas,
+                       settle_multibody, sim3_design, small_angle_points, smallest_straight_cant,
+                       straight_push_location, unit_of, x_grid)
+from .report import (FIG7_KEYS, FIG7_METHODS, _figure_caption, write_block_csv, write_points_csv,
+                     write_report)
+
+
+# --- the run ------------------------------------------------------------------------------------------
+
+
+def _settle_check(res: StudyResult, simulator, tol=1e-8) -> dict:
+    """Re-run the worst point of sim. 1 (largest abs(exact − settled) in F_P, hard floor) to rest."""
+    pts = res.points["hard"]
+    i = np.unravel_index(int(np.argmax(np.abs(pts["F_P_exact"] - pts["F_P_multibody"]))), pts["kappa"].shape)
+    P = pts["designs"][i[0] * pts["kappa"].shape[1] + i[1]]
+    f = simulator.run(P, t_end=10.0, dt_out=0.05, delta_dot_tol=tol).final
+    s = solve_steady(P)
+    return {"tol": tol, "F_P": abs(f["F_P"] - s.F_P), "M_minus_P": abs(f["M_minus_P"] - s.M_minus_P),
+            "reached": bool(f["reached_steady"])}
+
+
+def _figure_jobs(results: dict, multibody: bool, coarse: bool) -> list:
+    """(builder, args, name, caption) of the figures of a run: those of the steady states, or Fig. 7.
+    The coarse grid leaves out the supplements (Fig. 7 on carpet, Fig. 8 at phi_x = 0)."""
+    jobs = []
+    if multibody:
+        for res in results.values():
+            for s in res.points:
+                if coarse and s != "hard":
+                    continue
+                jobs.append(("figure7", (res, s), f"fig7_{res.study.name}_{s}", _figure_caption("fig7") + (
+                    "" if s == "hard" else " Supplement: the thesis shows the hard floor only.")))
+        return jobs
+    fig8 = {n: r for n, r in results.items() if r.study.fig8_panel}
+    if fig8:
+        jobs.append(("figure8", (fig8, FIGURE_CANT), "fig8_F_t", _figure_caption("fig8", cant=FIGURE_CANT)))
+        if any(r.study.cants for r in fig8.values()) and not coarse:
+            jobs.append(("figure8", (fig8, 0.0), "fig8_F_t_phi_x_0", _figure_caption("fig8", cant=0.0)))
+    for res in results.values():
+        if res.study.terms_figure:
+            number = res.study.terms_figure.split()[-1]
+            jobs.append(("figure_terms", (res,), f"fig{number}_{res.study.name}", _figure_caption("terms", res)))
+    if "sim7" in results:
+        jobs.append(("figure_sim7", (results["sim7"],), "figS_sim7", _figure_caption("sim7")))
+    return jobs
+
+
+def run_study(name: str = "all", out=DEFAULT_OUT, coarse: bool = False, base: Parameters | None = None,
+              progress: bool = False, workers: int = 1, figures: bool = True) -> dict:
+    """Run one study of Table III (``"sim1"`` ... ``"sim7"``) or ``"all"``: CSV files, PNG and SVG figures
+    and REPORT.md in ``out``. ``base`` replaces Table II (the surfaces of Table I are applied on top).
+    The figures of the steady states are drawn in ``workers`` background processes while the multibody
+    runs go on (0: everything in this process); ``figures=False`` writes none (numbers only).
+    Returns {"report", "figures", "csv", "headline", "timings"}."""
+    if name not in STUDY_NAMES:
+        raise ValueError(f"study {name!r} is unknown; allowed: {', '.join(STUDY_NAMES)}")
+    base = Parameters.table_ii() if base is None else base
+    out = Path(out)
+    studies = [TABLE_III[n] for n in (list(TABLE_III) if name == "all" else [name])]
+    t_start = time.perf_counter()
+    compiled_before = _compiled_files()
+    timings, results, csvs = {}, {}, []
+    n_mb = sum(len(line_values(s, coarse)) * multibody_kappas(coarse).size * len(SURFACES)
+               for s in studies if s.multibody)
+    # a background process pays off while the multibody runs go on, or when there are several
+    workers = workers if figures and (n_mb or workers > 1) else 0
+    fig_phase = "figures (PNG + SVG)" if workers == 0 else \
+        f"figures (PNG + SVG) in {workers} background process(es), first job to last file, overlapping"
+    with Progress(f"study {name}", enabled=progress) as bar:
+        work = _Work(bar, n_mb + 4 * len(studies) + 12)
+        with FigureQueue(out, workers, work) as queue:
+            def submit(jobs):
+                if not figures:
+                    return
+                with _timed(timings if workers == 0 else {}, fig_phase):
+                    for job in jobs:
+                        queue.submit(*job)
+
+            for st in studies:
+                results[st.name] = compute_study(st, base, coarse, work, timings)
+            t_figures = time.perf_counter()
+            submit(_figure_jobs(results, multibody=False, coarse=coarse))
+            if n_mb:
+                from ..simulation import Simulator
+                simulator = Simulator()
+                for res in results.values():
+                    if res.study.multibody:
+                        settle_multibody(res, simulator, work, timings)
+            with _timed(timings, "headline numbers (root solves, Appendix D)"):
+                h = headline(results, base, coarse)
+            if "sim1" in results and not coarse:
+                with _timed(timings, "multibody (settled by the protocol)"):
+                    h["settle_check"] = _settle_check(results["sim1"], simulator)
+            work.step(1, "headline numbers")
+            with _timed(timings, "CSV files"):
+                for res in results.values():
+                    d = out / "csv" / res.study.name
+                    for (method, s, c), b in res.blocks.items():
+                        tag = "" if c is None else f"_phi_x_{c:g}"
+                        csvs.append(write_block_csv(d / f"{method}_{s}{tag}.csv", b, base))
+                    for s in res.points:
+                        csvs.append(write_points_csv(d / f"fig7_points_{s}.csv", res, s))
+            submit(_figure_jobs(results, multibody=True, coarse=coarse))
+            drawn = queue.wait()
+            if workers:
+                timings[fig_phase] = time.perf_counter() - t_figures
+        timings["total (wall)"] = time.perf_counter() - t_start
+        compiled = len(_compiled_files() - compiled_before)
+        report = write_report(out / "REPORT.md", name, h, base, timings, drawn, csvs, results, coarse, compiled)
+        write_atomic(out / "headline.json", json.dumps(_jsonable(h), indent=1) + "\n")
+        work.step(1, "report")
+    return {"report": report, "figures": [out / "figures" / f"{n}.png" for n, _ in drawn], "csv": csvs,
+            "headline": h, "timings": timings}
+
+
+def _compiled_files() -> set:
+    from ..backend import cache_dir
+    d = cache_dir()
+    return set(d.glob("*.so")) if d.is_dir() else set()
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, (bool, str)) or x is None:
+        return x
+    if isinstance(x, (np.integer, int)):
+        return int(x)
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def summary_lines(r: dict) -> list:
+    """A few lines for the terminal: where the report is and the headline numbers."""
+    h, lines = r["headline"], [f"wrote {r['report']} ({len(r['figures'])} figures, {len(r['csv'])} CSV files) "
+                                f"in {r['timings']['total (wall)']:.1f} s"]
+    for s in h.get("sim1", {}):
+        e = h["sim1"][s]
+        lines.append(f"sim 1, {SURFACE_TEXT[s]}: max abs(small-angle - multibody) M'_-P "
+                     f"{e['small_angle-multibody:M_minus_P']['value']:.3f} N m, F_P "
+                     f"{e['small_angle-multibody:F_P']['value']:.3f} N (thesis {THESIS['sa_mb_M']} N m, "
+                     f"{THESIS['sa_mb_F']} N)")
+    c = h["cant"]["multibody"]
+    lines.append(f"smallest cant for a straight push on both floors: phi_x = {c['phi_x']:.4f} rad, bar "
+                 f"{c['b_P_hard']:.3f} m (thesis {THESIS['cant']} rad, {THESIS['bar']} m)")
+    return lines
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """--out, --coarse, --workers (shared by `castor-casadi study` and the scripts in studies/)."""
+    parser.add_argument("--out", default=str(DEFAULT_OUT),
+                        help="output folder (default castor_out/study in the current directory)")
+    parser.add_argument("--coarse", action="store_true", help="reduced grids (a quick check)")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="background processes that draw the figures (default 1; 0: none)")
+
+
+def run_from_args(name: str, args) -> int:
+    if args.workers < 0:
+        raise ValueError(f"--workers = {args.workers}: allowed 0 or more")
+    r = run_study(name, out=args.out, coarse=args.coarse, progress=True, workers=args.workers)
+    print("\n".join(summary_lines(r)))
+    return 0
+
+
+def main(name: str, argv=None) -> int:
+    """Entry point of the scripts in studies/ (``--out DIR``, ``--coarse``, ``--workers N``)."""
+    parser = argparse.ArgumentParser(description=f"Table III study {name} (castor_casadi.studies)")
+    add_arguments(parser)
+    return run_from_args(name, parser.parse_args(argv))

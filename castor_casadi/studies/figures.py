@@ -1,0 +1,372 @@
+"""The thesis's studies, figures: the matplotlib builders of Figs. 7-12 (and sim. 7's), their styles, and
+`FigureQueue`, which renders them in background processes (the jobs name their builder in `FIGURES`)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..output import save_figure
+from ..parameters import unit
+from .protocol import (B_P_LIMIT, FIGURE_CANT, SURFACES, SURFACE_TEXT, SYMBOL, StudyResult, _Work,
+                       line_values)
+
+
+# --- figures ------------------------------------------------------------------------------------------
+
+
+def _figure(**kwargs):
+    from matplotlib.figure import Figure
+    return Figure(layout="constrained", **kwargs)
+
+
+def _styles(n: int) -> list:
+    """Colour (viridis: monotone in grey), line style and marker per line value (greyscale-safe)."""
+    from matplotlib import colormaps
+    cmap = colormaps["viridis"]
+    dashes = ["-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1))]
+    markers = ["o", "s", "^", "v", "D", "P"]
+    return [{"color": cmap(0.85 * i / max(n - 1, 1)), "linestyle": dashes[i % len(dashes)],
+             "marker": markers[i % len(markers)]} for i in range(n)]
+
+
+SURFACE_STYLE = {"hard": {"linestyle": "-", "fillstyle": "full"},
+                 "carpet": {"linestyle": "--", "fillstyle": "none"}}
+
+
+#: plain-text symbols for legends (mathtext is slow to lay out, and legends have many distinct labels)
+TEXT_SYMBOL = {"phi_x": "φx", "phi_y": "φy", "sigma": "σ", "v_wc": "v_wc", "P_f": "P_f", "kappa": "1/r_turn"}
+
+
+def _value_label(name: str, value: float) -> str:
+    u = unit(name)
+    return f"{TEXT_SYMBOL[name]} = {value:g}" + ("" if u == "-" else f" {u}")
+
+
+def _axis_label(name: str) -> str:
+    if name == "kappa":
+        return r"curvature $1/r_{turn}$ [1/m] (> 0: right turn)"
+    u = unit(name)
+    return f"${SYMBOL[name]}$ [{u}]"
+
+
+QUANTITY = {"F_t": r"lateral castor force $F_t$ [N]", "M_minus_P": r"moment $M'_{-P}$ [N m]",
+            "F_P": r"push force $F_P$ [N]", "b_P": r"push location $b_P = M'_{-P}/F_P$ [m]"}
+
+
+def b_P_with_gaps(x, b_P, F_P, limit=B_P_LIMIT):
+    """x and b_P for plotting with the asymptotes of Eq. 22 as gaps: points with |b_P| > limit are
+    masked and a NaN is inserted wherever F_P changes sign between neighbours (no vertical lines)."""
+    x = np.asarray(x, float)
+    y = np.where(np.abs(b_P) <= limit, b_P, np.nan)
+    cross = np.flatnonzero(np.sign(F_P[:-1]) != np.sign(F_P[1:])) + 1
+    return np.insert(x, cross, np.nan), np.insert(y, cross, np.nan)
+
+
+def _markevery(n: int, i: int = 0, lines: int = 1):
+    """About ten markers per line, shifted from line to line so that coinciding lines stay visible."""
+    every = max(n // 10, 1)
+    return (i * every // max(lines, 1), every)
+
+
+def _steady_y_range(ax):
+    """A quantity that is constant up to round-off (e.g. F_t = 0 for an upright swivel axis) gets a y range
+    of +-1 around its value instead of one that magnifies the round-off."""
+    ys = [np.asarray(l.get_ydata(), float) for l in ax.get_lines()]
+    y = np.concatenate([v[np.isfinite(v)] for v in ys]) if ys else np.array([])
+    if y.size and np.ptp(y) < 1e-9 * max(1.0, float(np.max(np.abs(y)))):
+        mid = float(np.round(np.mean(y), 9)) + 0.0
+        ax.set_ylim(mid - 1.0, mid + 1.0)
+
+
+def _set_b_P_limits(ax, b_r1: float):
+    """y range of a b_P plot: the drawn data and b_r1, within +-B_P_LIMIT."""
+    ys = [np.asarray(l.get_ydata(), float) for l in ax.get_lines()]
+    y = np.concatenate([v[np.isfinite(v)] for v in ys] + [np.array([b_r1, 0.0])])
+    lo, hi = max(y.min(), -B_P_LIMIT), min(y.max(), B_P_LIMIT)
+    pad = 0.05 * (hi - lo)
+    ax.set_ylim(lo - pad, hi + pad)
+
+
+def _legend_proxies(specs):
+    from matplotlib.lines import Line2D
+    return [Line2D([], [], **spec) for spec in specs]
+
+
+def figure7(res: StudyResult, surface: str):
+    """Fig. 7: sim 1, F_t, M'_{-P}, F_P against 1/r_turn, a line per cant: the multibody model settled by
+    the protocol (lines), the exact root solve with the same physics ('+'), Eq. 23 exact ('.'), the
+    small-angle approximation with delta from the simulation ('x'); below, each one's difference from
+    the settled multibody model, which makes the Eq. 23 offset visible."""
+    pts, study = res.points[surface], res.study
+    lines = line_values(study, res.coarse)
+    styles = _styles(len(lines))
+    fig = _figure(figsize=(14, 8.6))
+    axes = fig.subplots(2, 3, sharex=True, height_ratios=[1.5, 1])
+    for col, (q, tag) in enumerate(zip(("F_t", "M_minus_P", "F_P"), "abc")):
+        top, bottom = axes[0, col], axes[1, col]
+        for i, (v, st) in enumerate(zip(lines, styles)):
+            k, mb = pts["kappa"][i], pts[f"{q}_multibody"][i]
+            top.plot(k, mb, color=st["color"], linestyle=st["linestyle"], lw=1.6, label=_value_label("phi_x", v))
+            top.plot(k, pts[f"{q}_exact"][i], "+", color="k", ms=10, mew=1.0)
+            top.plot(k, pts[f"{q}_eq23"][i], ".", color=st["color"], ms=7, mec="k", mew=0.4)
+            top.plot(k, pts[f"{q}_small_angle"][i], "x", color=st["color"], ms=6, mew=1.3)
+            bottom.plot(k, pts[f"{q}_exact"][i] - mb, "+", color="k", ms=9, mew=1.0)
+            bottom.plot(k, pts[f"{q}_eq23"][i] - mb, marker=".", color=st["color"], linestyle=st["linestyle"],
+                        lw=0.9, ms=8, mec="k", mew=0.4)
+            bottom.plot(k, pts[f"{q}_small_angle"][i] - mb, marker="x", color=st["color"],
+                        linestyle=st["linestyle"], lw=0.6, alpha=0.8, ms=6, mew=1.3)
+        top.set_ylabel(QUANTITY[q])
+        top.set_title(f"({tag}) {QUANTITY[q].split(' [')[0]}")
+        u = QUANTITY[q].split("[")[1].rstrip("]")
+        bottom.set_ylabel(f"difference from multibody [{u}]")
+        bottom.axhline(0.0, color="k", lw=0.8)
+        bottom.set_xlabel(_axis_label("kappa"))
+        for ax in (top, bottom):
+            ax.grid(True, alpha=0.3)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower left", ncols=len(lines), title="lines: cant angle")
+    fig.legend(handles=_legend_proxies([
+        dict(color="0.3", lw=1.6, label="multibody model, settled (|dδ/dt| < 0.01 rad/s)"),
+        dict(color="k", marker="+", ls="", ms=10, label="exact root solve, multibody physics"),
+        dict(color="0.5", marker=".", ls="", ms=8, mec="k", label="exact, Eq. 23 ('.')"),
+        dict(color="0.3", marker="x", ls="", ms=6, label="small-angle approx. ('×')")]),
+        loc="outside lower right", ncols=2, title="markers")
+    fig.suptitle(f"Fig. 7, sim. 1 ({SURFACE_TEXT[surface]}): multibody model and steady-state solutions; "
+                 f"bottom: difference from the settled multibody model")
+    return fig
+
+
+def figure8(results: dict, cant: float):
+    """Fig. 8: F_t against 1/r_turn for sims 1-6 (those in ``results``), both surfaces; lines = exact
+    steady state (multibody physics), markers = Eq. 25 (small angle, delta from the exact solution)."""
+    studies = [r for r in results.values() if r.study.fig8_panel]
+    ncols = min(3, len(studies))
+    nrows = math.ceil(len(studies) / ncols)
+    fig = _figure(figsize=(6.0 * ncols + 0.5, 4.3 * nrows + 1.0))
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False)).ravel()
+    for ax in axes[len(studies):]:
+        ax.set_visible(False)
+    for ax, res in zip(axes, studies):
+        st = res.study
+        lines = line_values(st, res.coarse)
+        styles = _styles(len(lines))
+        for s in SURFACES:
+            b = res.block("exact", s, cant)
+            sa = res.block("small_angle", s, cant)
+            every = max(b.x.size // 8, 1)
+            for i, (v, sty) in enumerate(zip(lines, styles)):
+                ax.plot(b.x, b.data["F_t"][i], color=sty["color"], linestyle=SURFACE_STYLE[s]["linestyle"],
+                        marker=sty["marker"], fillstyle=SURFACE_STYLE[s]["fillstyle"],
+                        markevery=_markevery(b.x.size, i, len(lines)), ms=4, lw=1.4,
+                        label=_value_label(st.line, v) if s == "hard" else None)
+                ax.plot(b.x[::every], sa.data["F_t"][i, ::every], "x" if s == "hard" else "+",
+                        color=sty["color"], ms=6 if s == "hard" else 8, mew=1.2)
+        cant_text = "" if not st.cants else f", $\\phi_x$ = {cant:g} rad"
+        _steady_y_range(ax)
+        ax.set_title(f"({st.fig8_panel}) sim. {st.number}: {st.title}{cant_text}", fontsize=10)
+        ax.set_xlabel(_axis_label("kappa"))
+        ax.set_ylabel(QUANTITY["F_t"])
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), handlelength=2.5)
+    fig.legend(handles=_legend_proxies([
+        dict(color="k", ls="-", marker="o", label="exact, hard floor"),
+        dict(color="k", ls="--", marker="o", fillstyle="none", label="exact, carpet"),
+        dict(color="k", marker="x", ls="", label="Eq. 25 small angle, hard floor"),
+        dict(color="k", marker="+", ls="", ms=8, label="Eq. 25 small angle, carpet")]),
+        loc="outside lower center", ncols=4)
+    fig.suptitle("Fig. 8: lateral castor force $F_t$ (lines: exact steady state with the multibody physics, "
+                 "= settled multibody model)" + ("" if cant == FIGURE_CANT else
+                                                 f"; supplement at $\\phi_x$ = {cant:g} rad"))
+    return fig
+
+
+F_P_TERMS = (("F_P_inertial", r"$-m_{wc} a_G \dot\zeta_z^2$ [N]"), ("F_P_castor", r"$-F_{B1,D}$ [N]"),
+             ("F_P_rear_rolling", r"$-\sum F_{B1,ri}$ [N]"), ("F_P", r"$F_P$ (sum) [N]"))
+M_TERMS = (("M_B3_D_term", r"$M_{B3,D}$ [N m]"), ("b_f1_F_B1_D_term", r"$-b_{f1} F_{B1,D}$ [N m]"),
+           ("a_f1_F_B2_D_term", r"$a_{f1} F_{B2,D}$ [N m]"),
+           ("M_inertial_term", r"$-m_{wc} \dot\zeta_z^2 r_{turn} a_G$ [N m]"),
+           ("M_minus_P", r"$M'_{-P}$ (sum) [N m]"))
+
+
+def figure_terms(res: StudyResult, cant: float = FIGURE_CANT):
+    """Figs. 9-12: (a) F_P split into the terms of Eq. 15, (b) M'_{-P} into those of Eq. 21 (hard floor),
+    (c) F_P and (d) b_P on both surfaces; lines = exact steady state (multibody physics)."""
+    st = res.study
+    lines = line_values(st, res.coarse)
+    styles = _styles(len(lines))
+    hard = res.block("exact", "hard", cant)
+    fig = _figure(figsize=(13, 14.5))
+    top, bottom = fig.subfigures(2, 1, height_ratios=[1.75, 1])
+    sa, sb = top.subfigures(1, 2)
+    sc, sd = bottom.subfigures(1, 2)
+
+    def draw(ax, x, y, i, **kw):
+        sty = styles[i]
+        return ax.plot(x, y, color=sty["color"], linestyle=kw.pop("linestyle", sty["linestyle"]),
+                       marker=sty["marker"], markevery=_markevery(x.size, i, len(lines)), ms=4, lw=1.3, **kw)
+
+    for sub, terms, tag, eq in ((sa, F_P_TERMS, "a", "15"), (sb, M_TERMS, "b", "21")):
+        axes = sub.subplots(len(terms), 1, sharex=True)
+        for ax, (key, label) in zip(axes, terms):
+            for i, v in enumerate(lines):
+                draw(ax, hard.x, hard.data[key][i], i, label=_value_label(st.line, v))
+            ax.set_ylabel(label, fontsize=9)
+            ax.grid(True, alpha=0.3)
+            _steady_y_range(ax)
+            if key == "b_f1_F_B1_D_term" and not np.any(hard.data[key]):
+                ax.text(0.5, 0.8, "zero: $b_{f1}$ = 0 (erratum 13)", transform=ax.transAxes, ha="center",
+                        fontsize=9, color="0.25", bbox=dict(fc="white", ec="0.7"))
+        axes[-1].set_xlabel(_axis_label("kappa"))
+        what = "$F_P$" if tag == "a" else "$M'_{-P}$"
+        sub.suptitle(f"({tag}) {what} split into the terms of Eq. {eq}, hard floor (bottom: the sum)",
+                     fontsize=11)
+    for sub, key, tag in ((sc, "F_P", "c"), (sd, "b_P", "d")):
+        ax = sub.subplots()
+        for s in SURFACES:
+            b = res.block("exact", s, cant)
+            for i in range(len(lines)):
+                x, y = b.x, b.data[key][i]
+                if key == "b_P":
+                    x, y = b_P_with_gaps(x, y, b.data["F_P"][i])
+                draw(ax, x, y, i, linestyle=SURFACE_STYLE[s]["linestyle"],
+                     fillstyle=SURFACE_STYLE[s]["fillstyle"])
+        specs = [dict(color="k", ls="-", marker="o", label="hard floor"),
+                 dict(color="k", ls="--", marker="o", fillstyle="none", label="carpet")]
+        if key == "b_P":
+            ax.axhline(res.base.b_r1, color="red", lw=1.5)
+            _set_b_P_limits(ax, res.base.b_r1)
+            specs.append(dict(color="red", label=f"$b_{{r1}}$ = {res.base.b_r1:g} m (smallest push location)"))
+        if key != "b_P":
+            _steady_y_range(ax)
+        ax.legend(handles=_legend_proxies(specs), fontsize=9, loc="best")
+        ax.set_xlabel(_axis_label("kappa"))
+        ax.set_ylabel(QUANTITY[key])
+        ax.grid(True, alpha=0.3)
+        sub.suptitle("(c) push force $F_P$, both surfaces" if key == "F_P" else
+                     "(d) push location $b_P$ without free moment (Eq. 22), both surfaces", fontsize=11)
+    handles, labels = sa.axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=len(lines))
+    cant_text = "" if not st.cants else f", $\\phi_x$ = {cant:g} rad"
+    fig.suptitle(f"{st.terms_figure or 'Supplement'}, sim. {st.number}: {st.title}{cant_text} "
+                 f"(lines: exact steady state, multibody physics)", fontsize=13)
+    return fig
+
+
+def figure_sim7(res: StudyResult):
+    """Sim. 7 (no thesis figure): F_t, M'_{-P}, F_P, b_P against P_f in a straight line, a line per cant."""
+    st = res.study
+    lines = line_values(st, res.coarse)
+    styles = _styles(len(lines))
+    fig = _figure(figsize=(12, 9))
+    axes = fig.subplots(2, 2).ravel()
+    for ax, key in zip(axes, ("F_t", "M_minus_P", "F_P", "b_P")):
+        for s in SURFACES:
+            b = res.block("exact", s)
+            for i, v in enumerate(lines):
+                x, y = b.x, b.data[key][i]
+                if key == "b_P":
+                    x, y = b_P_with_gaps(x, y, b.data["F_P"][i])
+                ax.plot(x, y, color=styles[i]["color"], linestyle=SURFACE_STYLE[s]["linestyle"],
+                        marker=styles[i]["marker"], fillstyle=SURFACE_STYLE[s]["fillstyle"],
+                        markevery=_markevery(x.size, i, len(lines)), ms=4, lw=1.3, label=_value_label(st.line, v) if s == "hard" else None)
+        if key == "b_P":
+            ax.axhline(res.base.b_r1, color="red", lw=1.5)
+            _set_b_P_limits(ax, res.base.b_r1)
+        else:
+            _steady_y_range(ax)
+        ax.set_xlabel(_axis_label("P_f"))
+        ax.set_title(f"({'abcd'[list(QUANTITY).index(key)]}) {QUANTITY[key].split(' [')[0]}")
+        ax.set_ylabel(QUANTITY[key])
+        ax.grid(True, alpha=0.3)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower left", ncols=len(lines))
+    fig.legend(handles=_legend_proxies([
+        dict(color="k", ls="-", marker="o", label="hard floor"),
+        dict(color="k", ls="--", marker="o", fillstyle="none", label="carpet"),
+        dict(color="red", label=f"$b_{{r1}}$ = {res.base.b_r1:g} m")]), loc="outside lower right", ncols=3)
+    fig.suptitle(f"Sim. 7: small castor loads, straight line (r_turn = {res.base.r_turn:g} m, Table II); "
+                 f"lines: exact steady state, multibody physics")
+    return fig
+
+
+#: figure builders by name (the worker process looks them up here)
+FIGURES = {"figure7": figure7, "figure8": figure8, "figure_terms": figure_terms, "figure_sim7": figure_sim7}
+
+
+def render_figure(builder: str, args: tuple, out, fig_name: str) -> str:
+    """Build one figure and write it as PNG and SVG (atomic): constrained layout once, then fixed."""
+    fig = FIGURES[builder](*args)
+    fig.draw_without_rendering()
+    fig.set_layout_engine(None)
+    for ext in ("png", "svg"):
+        save_figure(fig, Path(out) / "figures" / f"{fig_name}.{ext}", dpi=100)
+    return fig_name
+
+
+class FigureQueue:
+    """Renders figures in ``workers`` background processes (spawned) while the main process goes on
+    (the multibody runs), or at once in the main process when ``workers`` is 0. If the pool breaks (e.g.
+    a calling script without an ``if __name__ == "__main__"`` guard), the figures are drawn here
+    instead. A context manager."""
+
+    def __init__(self, out, workers: int, work: _Work):
+        self.out, self.work, self.jobs, self.pool = Path(out), work, [], None
+        if workers > 0:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self._close()
+        return False
+
+    def _close(self):
+        if self.pool is not None:
+            self.pool.shutdown(cancel_futures=True)
+            self.pool = None
+
+    def _render_here(self, job):
+        _render_job(job, self.out)
+        self.work.step(1, f"figure {job[2]}")
+
+    def submit(self, builder: str, args: tuple, fig_name: str, caption: str):
+        job, future = (builder, args, fig_name), None
+        if self.pool is not None:
+            from concurrent.futures.process import BrokenProcessPool
+            try:
+                future = self.pool.submit(_render_job, job, self.out)
+            except BrokenProcessPool:
+                self._broken()
+        if future is None:
+            self._render_here(job)
+        self.jobs.append((job, caption, future))
+
+    def _broken(self):
+        import sys
+        print("castor_casadi.studies: the figure process failed; drawing the figures in this process",
+              file=sys.stderr)
+        self._close()
+
+    def wait(self) -> list:
+        """(name, caption) of every figure, in submission order, once all are written."""
+        from concurrent.futures.process import BrokenProcessPool
+        for job, _, future in self.jobs:
+            if future is None:
+                continue
+            try:
+                future.result()
+                self.work.step(1, f"figure {job[2]}")
+            except BrokenProcessPool:
+                if self.pool is not None:
+                    self._broken()
+                self._render_here(job)
+        return [(job[2], caption) for job, caption, _ in self.jobs]
+
+
+def _render_job(job, out):
+    return render_figure(job[0], job[1], out, job[2])

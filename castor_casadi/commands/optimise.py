@@ -217,6 +217,7 @@ def _plot(res, base, swivel):
                (thesis, "thesis design", None)]
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True, sharey="row", constrained_layout=True)
     colours = {"hard": "tab:blue", "carpet": "tab:orange"}
+    styles = {"hard": "-", "carpet": "--"}                  # distinguishable in greyscale too
     for col, (design, name, push) in enumerate(columns):
         ax_m, ax_b = axes[0, col], axes[1, col]
         for sf in SURFACES:
@@ -230,8 +231,9 @@ def _plot(res, base, swivel):
             except SteadyStateError as exc:
                 ax_m.text(0.02, 0.9, f"{sf}: {exc}"[:80], transform=ax_m.transAxes, fontsize=7)
                 continue
-            ax_m.plot(PLOT_CURVATURES, M_P, color=colours[sf], label=f"{sf}, pushed at $b_P$ = {b_P:.3f} m")
-            ax_b.plot(PLOT_CURVATURES, b, color=colours[sf], label=f"{sf}")
+            ax_m.plot(PLOT_CURVATURES, M_P, color=colours[sf], ls=styles[sf],
+                      label=f"{sf}, pushed at $b_P$ = {b_P:.3f} m")
+            ax_b.plot(PLOT_CURVATURES, b, color=colours[sf], ls=styles[sf], label=f"{sf}")
         ax_b.axhline(design.b_r1, color="red", lw=1.2, label=f"$b_{{r1}}$ = {design.b_r1:g} m")
         if col == 0 and res.problem["push"] != "fixed":
             ax_b.axhline(res.bar_length, color="grey", ls="--", lw=1, label=f"bar length {res.bar_length:.3f} m")

@@ -41,7 +41,8 @@ def vec(*xs):
 
 def angular_velocity(R, q, qd):
     """Eqs. A.31-A.34: omega~ = sum_i dR/dq_i R^T qd_i, omega read off the tilde matrix (in the frame
-    that R maps into)."""
+    that R maps into). The model uses the equal, cheaper sum of relative rates (`castor_kinematics`);
+    tests/test_kinematics.py checks that both agree."""
     W = ca.SX.zeros(3, 3)
     for i in range(q.numel()):
         W += ca.jacobian(ca.vec(R), q[i]).reshape((3, 3)) @ R.T * qd[i]
@@ -119,11 +120,16 @@ def castor_kinematics(q, qd, P) -> Kinematics:
     a_G = P["a_f1"] * P["P_f"]                                             # Eq. 8
     r_G = vec(x_B, y_B, 0) + R_NB @ vec(a_G, 0, 0)
 
+    # angular velocities in N: the relative rates added along the chain N -> B -> R (yaw about b3 = n_3,
+    # swivel about d3) -> F (sigma is constant) -> W (spin -theta_dot about s, since R_FW = Ry(theta)^T).
+    # Equal to A.31-A.34 (`angular_velocity`) and about a quarter of the operations.
+    omega_B = qd[2] * vec(0, 0, 1)
+    omega_F = omega_B + qd[4] * R_ND[:, 2]
+    omega_W = omega_F - qd[3] * s
+
     return Kinematics(
         q=q, qd=qd, R_NB=R_NB, R_ND=R_ND, R_NR=R_NR, R_NF=R_NF, R_NW=R_NW,
         r_B=r_B, r_G=r_G, r_D=r_D, r_F=r_F, r_A=r_A, r_C=r_C, r_T=r_T,
         n=n, s=s, l=l, t=t, d3=R_ND[:, 2], b1=R_NB[:, 0], b2=R_NB[:, 1], b3=R_NB[:, 2],
-        omega_B=angular_velocity(R_NB, q, qd),
-        omega_F=angular_velocity(R_NF, q, qd),
-        omega_W=angular_velocity(R_NW, q, qd),
+        omega_B=omega_B, omega_F=omega_F, omega_W=omega_W,
     )

@@ -21,7 +21,6 @@ functions (`steady_residual`, `steady_solve`) are generated as C (codegen/).
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 
 import casadi as ca

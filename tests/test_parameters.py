@@ -1,7 +1,6 @@
 """Parameters: Table II defaults, surfaces (Table I), TOML, and one test per kind of bad input."""
 import math
 
-import numpy as np
 import pytest
 
 from castor_casadi.parameters import N_P, P_NAMES, SURFACES, ParameterError, Parameters

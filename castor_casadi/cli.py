@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from .parameters import ParameterError
@@ -37,6 +38,9 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(_join_negative_values(argv))
     try:
         return args.run(args)
+    except BrokenPipeError:                      # e.g. `castor-casadi optimise | head`: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except (ParameterError, ValueError, RuntimeError) as exc:
         print(f"castor-casadi {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -5,6 +5,8 @@ import argparse
 import json
 import math
 
+import numpy as np
+
 from ..parameters import SURFACES, ParameterError, Parameters
 
 
@@ -15,17 +17,40 @@ def add_design_options(parser: argparse.ArgumentParser) -> None:
                         help="set any parameter (SI units), e.g. --set phi_x=0.1 --set r_turn=2")
 
 
+def split_assignment(item: str, option: str, form: str, example: str) -> tuple[str, str]:
+    """``NAME=TEXT`` of a repeatable option (--set, --bound) as (NAME, TEXT)."""
+    name, sep, text = item.partition("=")
+    if not sep:
+        raise ParameterError(f"{option} {item!r}: expected {form}, e.g. {option} {example}")
+    return name.strip(), text
+
+
 def parse_assignments(items) -> dict:
     changes = {}
     for item in items:
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise ParameterError(f"--set {item!r}: expected NAME=VALUE, e.g. --set phi_x=0.1")
+        name, value = split_assignment(item, "--set", "NAME=VALUE", "phi_x=0.1")
         try:
-            changes[name.strip()] = float(value)
+            changes[name] = float(value)
         except ValueError:
             raise ParameterError(f"--set {item!r}: {value!r} is not a number (SI units, no unit text)") from None
     return changes
+
+
+def parse_curvatures(text: str, option: str = "--curvature") -> np.ndarray:
+    """Curvatures 1/r_turn in 1/m: ``K``, ``K1,K2,...`` or ``START:STOP:N`` (N >= 1), all finite."""
+    parts = text.split(":")
+    try:
+        if len(parts) == 3:
+            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+            if n >= 1 and math.isfinite(start) and math.isfinite(stop):
+                return np.linspace(start, stop, n)
+        elif len(parts) == 1:
+            values = np.array([float(v) for v in text.split(",")])
+            if values.size and np.all(np.isfinite(values)):
+                return values
+    except ValueError:
+        pass
+    raise ParameterError(f"{option} {text!r}: expected K, K1,K2,... or START:STOP:N (N >= 1), in 1/m")
 
 
 def design_from_args(args) -> Parameters:

@@ -6,7 +6,6 @@ Writes <out>/optimum.toml (a design for --config) and <out>/optimise.png.
 """
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 
@@ -16,7 +15,7 @@ from ..optimise import DEFAULT_FREE, FREE_NAMES, OBJECTIVES, PUSH_MODES, SECTOR_
 from ..output import save_figure
 from ..parameters import SURFACES, ParameterError, write_atomic
 from ..steady_state import SWIVEL_MODELS, SteadyStateError, solve_steady, sweep
-from .common import add_design_options, design_from_args, dumps
+from .common import add_design_options, design_from_args, dumps, parse_curvatures, split_assignment
 
 #: The thesis's recommended design (Section VIII), drawn beside the optimum.
 THESIS_DESIGN = {"phi_x": 0.05, "phi_y": 0.1}
@@ -66,22 +65,6 @@ def add_parser(sub):
     return p
 
 
-def parse_curvatures(text: str) -> np.ndarray:
-    parts = text.split(":")
-    try:
-        if len(parts) == 3:
-            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if n >= 1 and math.isfinite(start) and math.isfinite(stop):
-                return np.linspace(start, stop, n)
-        elif len(parts) == 1:
-            values = np.array([float(v) for v in text.split(",")])
-            if values.size and np.all(np.isfinite(values)):
-                return values
-    except ValueError:
-        pass
-    raise ParameterError(f"--curvatures {text!r}: expected K1,K2,... or START:STOP:N (N >= 1), in 1/m")
-
-
 def _pair(option, text):
     lo, sep, hi = text.partition(":")
     try:
@@ -95,10 +78,8 @@ def _pair(option, text):
 def parse_bounds(items) -> dict:
     out = {}
     for item in items:
-        name, sep, rng = item.partition("=")
-        if not sep:
-            raise ParameterError(f"--bound {item!r}: expected NAME=LO:HI, e.g. --bound phi_x=-0.1:0.1")
-        out[name.strip()] = _pair(f"--bound {name.strip()}=", rng)
+        name, rng = split_assignment(item, "--bound", "NAME=LO:HI", "phi_x=-0.1:0.1")
+        out[name] = _pair(f"--bound {name}=", rng)
     return out
 
 
@@ -107,7 +88,7 @@ def run(args) -> int:
     surfaces = [s.strip() for s in args.surfaces.split(",") if s.strip()]
     sector = _pair("--preferred-sector ", args.preferred_sector) if args.preferred_sector else None
     res = optimise(params, free=tuple(s.strip() for s in args.free.split(",") if s.strip()),
-                   surfaces=surfaces, curvatures=parse_curvatures(args.curvatures),
+                   surfaces=surfaces, curvatures=parse_curvatures(args.curvatures, "--curvatures"),
                    objective=args.objective, push=args.push, bar_length=args.bar_length,
                    bounds=parse_bounds(args.bound), regularisation=args.regularisation,
                    max_F_t=args.max_F_t, max_F_P=args.max_F_P, preferred_sector=sector,

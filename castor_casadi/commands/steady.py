@@ -5,7 +5,7 @@ import numpy as np
 
 from ..output import write_csv
 from ..steady_state import BRANCHES, SWIVEL_MODELS, solve_steady, sweep
-from .common import add_design_options, design_from_args, dumps
+from .common import add_design_options, design_from_args, dumps, parse_curvatures
 
 JSON_KEYS = ("delta", "z_D", "F_t", "F_l", "F_n", "F_P", "M_prime_P", "M_minus_P", "b_P", "M_P",
              "F_rear_lateral", "branch", "residual")
@@ -18,7 +18,7 @@ def add_parser(sub):
     add_design_options(p)
     g = p.add_mutually_exclusive_group()
     g.add_argument("--r-turn", type=float, help="turn radius in m (positive: right turn)")
-    g.add_argument("--curvature", help="curvature 1/r_turn in 1/m, one value K or a range START:STOP:N")
+    g.add_argument("--curvature", help="curvature 1/r_turn in 1/m: K, K1,K2,... or a range START:STOP:N")
     o = p.add_mutually_exclusive_group()
     o.add_argument("--json", action="store_true", help="one JSON object per point")
     o.add_argument("--csv", metavar="FILE", help="write the points to a CSV file")
@@ -26,21 +26,6 @@ def add_parser(sub):
     p.add_argument("--swivel", choices=SWIVEL_MODELS, default="multibody",
                    help="swivel-moment model: multibody (default) or the thesis's Eq. 23")
     return p
-
-
-def parse_curvatures(text: str) -> np.ndarray:
-    parts = text.split(":")
-    try:
-        if len(parts) == 1:
-            return np.array([float(parts[0])])
-        if len(parts) == 3:
-            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if n < 1:
-                raise ValueError
-            return np.linspace(start, stop, n)
-    except ValueError:
-        pass
-    raise ValueError(f"--curvature {text!r}: expected K or START:STOP:N (N >= 1), in 1/m")
 
 
 def run(args) -> int:

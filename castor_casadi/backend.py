@@ -11,9 +11,10 @@ after a one-line notice (each distinct notice once per process). ``CASTOR_CASADI
 the virtual machine (no notice); ``CASTOR_CASADI_BACKEND=c`` (the default) uses compiled C. The cache
 folder is ``$CASTOR_CASADI_CACHE`` or ``$XDG_CACHE_HOME/castor_casadi`` (default ``~/.cache/castor_casadi``).
 
-The cache folder and its files are checked before use and every library is verified by its SHA-256
-(`castor_casadi.cache`); a folder or file that may not be trusted is refused (one line, then the virtual
-machine), a damaged library is rebuilt.
+The cache folder and its files are checked before use (its path resolved once, every link on the way the
+user's or root's) and every library is verified by its SHA-256 and loaded through the descriptor it was
+hashed on (`castor_casadi.cache`); a folder or file that may not be trusted is refused (one line, then the
+virtual machine), a damaged library is rebuilt.
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from .cache import UnsafeCache, hash_record, private_dir, record_path, verified, write_private
+from .cache import UnsafeCache, hash_record, load_verified, private_dir, record_path, write_private
 
 #: the portable flags (any C99 compiler); GCC and Clang get `cflags`
 CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99"]
@@ -194,7 +195,7 @@ def _build(src: str, command: list, name: str, target: Path, cold: tuple = ()) -
     segments, the pieces in parallel, on relative file names, so that every build gives the same bytes),
     then write the library and its SHA-256 record into place."""
     from .compile_c import build
-    with tempfile.TemporaryDirectory(dir=target.parent) as tmp:
+    with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".build-{os.getpid()}-") as tmp:
         cc = list(compiler() or ())
         data = build(src, command, name, Path(tmp), target.name, str(target.parent), lanes=native(),
                      n_cc=len(cc) if cc and command[:len(cc)] == cc else 1, cold=cold)
@@ -208,31 +209,33 @@ def _compile(f: ca.Function, jacobian) -> ca.Function:
         notice(f"no C compiler found (set CC or install gcc); {VM_FALLBACK}")
         return f
     src, command, target = _plan(f, jacobian)
-    try:
-        private_dir(target.parent)
-        if not verified(target):
-            if os.path.lexists(record_path(target)):     # no record: never built here, or before records
-                notice(f"{target} does not match its SHA-256 record (truncated, damaged or replaced); "
-                       "rebuilding it")
-            _build(src, command, f.name(), target)
-            if not verified(target):
-                notice(f"{target} does not match its SHA-256 record after rebuilding; {VM_FALLBACK}")
-                return f
-    except UnsafeCache as exc:
-        notice(f"refusing the compile cache: {exc}; {VM_FALLBACK}")
-        return f
-    except (OSError, subprocess.CalledProcessError) as exc:
-        detail = getattr(exc, "stderr", None) or str(exc)
-        notice(f"compiling generated C failed ({' '.join(detail.split())[:200]}); {VM_FALLBACK}")
-        return f
     opts = {}
     diff = [bool(d) for d in f.is_diff_in()]
     if not all(diff):
         opts["is_diff_in"] = diff
+    load = lambda path: ca.external(f.name(), path, opts)       # noqa: E731
     try:
-        return ca.external(f.name(), str(target), opts)
-    except RuntimeError as exc:
+        target = private_dir(target.parent) / target.name       # the real path, resolved once
+        loaded = load_verified(target, load)                      # the verified open file itself
+        if loaded is None:
+            if os.path.lexists(record_path(target)):     # no record: never built here, or before records
+                notice(f"{target} does not match its SHA-256 record (truncated, damaged or replaced); "
+                       "rebuilding it")
+            _build(src, command, f.name(), target)
+            loaded = load_verified(target, load)
+            if loaded is None:
+                notice(f"{target} does not match its SHA-256 record after rebuilding; {VM_FALLBACK}")
+                return f
+        return loaded
+    except UnsafeCache as exc:
+        notice(f"refusing the compile cache: {exc}; {VM_FALLBACK}")
+        return f
+    except RuntimeError as exc:                      # casadi.external could not load it
         notice(f"loading {target} failed ({' '.join(str(exc).split())[:200]}); {VM_FALLBACK}")
+        return f
+    except (OSError, subprocess.CalledProcessError) as exc:
+        detail = getattr(exc, "stderr", None) or str(exc)
+        notice(f"compiling generated C failed ({' '.join(detail.split())[:200]}); {VM_FALLBACK}")
         return f
 
 
@@ -253,21 +256,23 @@ def compiled_set(functions: list, name: str, cold: list = ()):
     command = [*compiler(), *cflags()]
     digest = hashlib.sha256("\0".join([src, *cold_src, " ".join(command)]).encode()).hexdigest()[:16]
     target = cache_dir().absolute() / f"{name}_{digest}.so"
+
+    def load(path):
+        return [ca.external(f.name(), path, {} if all(f.is_diff_in()) else
+                            {"is_diff_in": [bool(d) for d in f.is_diff_in()]}) for f in [*functions, *cold]]
     try:
-        private_dir(target.parent)
-        if not verified(target):
+        target = private_dir(target.parent) / target.name       # the real path, resolved once
+        loaded = load_verified(target, load)                      # the verified open file itself
+        if loaded is None:
             if os.path.lexists(record_path(target)):
                 notice(f"{target} does not match its SHA-256 record (truncated, damaged or replaced); "
                        "rebuilding it")
             _build(src, command, name, target, cold_src)
-            if not verified(target):
+            loaded = load_verified(target, load)
+            if loaded is None:
                 notice(f"{target} does not match its SHA-256 record after rebuilding; {VM_FALLBACK}")
                 return None
-        externals = []
-        for f in [*functions, *cold]:
-            diff = [bool(d) for d in f.is_diff_in()]
-            externals.append(ca.external(f.name(), str(target), {} if all(diff) else {"is_diff_in": diff}))
-        return externals, target
+        return loaded, target
     except UnsafeCache as exc:
         notice(f"refusing the compile cache: {exc}; {VM_FALLBACK}")
     except (OSError, subprocess.CalledProcessError) as exc:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -117,9 +117,9 @@ class Parameters:
             _check_name(name)
         return dataclasses.replace(self, **{k: _as_float(k, v) for k, v in changes.items()})
 
-    def on(self, surface: str) -> "Parameters":
-        """A copy with the rolling-resistance coefficients of a named floor surface (Table I)."""
-        return self.with_(**SURFACES[_surface_name(surface)])
+    def on(self, name: str) -> "Parameters":
+        """A copy with the rolling-resistance coefficients of a named floor surface (SURFACE_TABLE)."""
+        return self.with_(**surface(name).coefficients)
 
     def to_vector(self) -> np.ndarray:
         """The parameter vector p in the order of P_NAMES (r_turn is stored as kappa = 1/r_turn)."""
@@ -128,19 +128,31 @@ class Parameters:
     def as_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
+    # --- as a chair (castor_casadi.chair.Chair) has them: its p, a summary, comment lines --------------
+    def p_layout(self):
+        """The layout of p (P_LAYOUT: the thesis binding's legacy 32-entry vector)."""
+        return P_LAYOUT
+
+    def values(self) -> dict:
+        """p entry name -> value, in the order of P_LAYOUT (kappa = 1/r_turn)."""
+        return dict(zip(P_NAMES, self.to_vector().tolist()))
+
+    def summary(self) -> str:
+        """One line: what the design is (for `castor-casadi params`)."""
+        return (f"thesis design (Table II's chair on the legacy p): castor f1, rear wheels r1, r2 at b = "
+                f"+-{self.b_r1:g} m, shares mode; G at (a_G, b_G) = ({self.a_G:.6g}, 0) m")
+
+    def describe(self) -> list[str]:
+        """The design as ``name = value`` lines (the comments of result files)."""
+        return [f"{k} = {v!r}" for k, v in self.as_dict().items()]
+
     # --- TOML ---------------------------------------------------------------------------------
     @classmethod
     def from_toml(cls, path) -> "Parameters":
         """Load a design. Sections [design], [environment], [use] (or top-level keys); an optional
         top-level ``surface = "hard" | "carpet"`` is applied first and explicit f_rf/f_rr override it."""
-        path = Path(path)
-        try:
-            data = tomllib.loads(path.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            raise ParameterError(f"{path}: not valid TOML: {exc}") from None
-        except UnicodeDecodeError:
-            raise ParameterError(f"{path}: not a text file (TOML is UTF-8 text)") from None
-        return cls.from_mapping(data, source=str(path))
+        from .limits import read_toml                  # a regular file, bounded, not empty (issue 24)
+        return cls.from_mapping(read_toml(path, "a design file"), source=str(Path(path)))
 
     @classmethod
     def from_mapping(cls, data: dict, source: str = "mapping") -> "Parameters":
@@ -161,7 +173,10 @@ class Parameters:
             else:
                 _check_name(key, source)
                 flat[key] = value
-        return cls().on(surface).with_(**flat)
+        params = cls().on(surface).with_(**flat)
+        from .limits import check_model                 # the magnitudes that make the model meaningless
+        check_model(params, source)
+        return params
 
     def to_toml(self) -> str:
         lines = ["# castor_casadi design (SI units; thesis symbols, see docs/conventions.md)"]
@@ -205,19 +220,83 @@ P_NAMES = P_LAYOUT.names
 P_INDEX = {n: i for i, n in enumerate(P_NAMES)}
 N_P = len(P_NAMES)
 
-#: Table I: rolling-resistance coefficients (castor 10 cm standard, rear 28 cm pneumatic).
-SURFACES = {"hard": dict(f_rf=0.02, f_rr=0.005), "carpet": dict(f_rf=0.035, f_rr=0.015)}
+@dataclass(frozen=True)
+class Surface:
+    """A floor surface: its rolling-resistance coefficients and how results name and draw it.
+
+    ``label``: the name in a legend; ``description``: in report text; ``style``: matplotlib line
+    keywords of its curves (the colour and marker tell the curves of one figure apart, the line style
+    and fill the floors); ``marker``, ``marker_size``: its markers where a figure marks points by floor
+    (e.g. the small-angle approximation of Fig. 8)."""
+    name: str
+    f_rf: float                     # castor rolling resistance coefficient (Eq. 10)
+    f_rr: float                     # fixed (rear) wheels' rolling resistance coefficient (Eq. 9)
+    label: str
+    description: str
+    linestyle: str = "-"
+    fillstyle: str = "full"
+    marker: str = "x"
+    marker_size: float = 6.0
+    source: str = ""
+
+    @property
+    def coefficients(self) -> dict:
+        return {"f_rf": self.f_rf, "f_rr": self.f_rr}
+
+    @property
+    def style(self) -> dict:
+        return {"linestyle": self.linestyle, "fillstyle": self.fillstyle}
+
+    @property
+    def text(self) -> str:
+        """The description with its source, for reports: "hard smooth floor (Table I)"."""
+        return f"{self.description} ({self.source})" if self.source else self.description
+
+
+#: The floor surfaces by name: every surface is one record here (Table I's two floors: castor 10 cm
+#: standard, rear wheels 28 cm pneumatic). The --surface options, the chair files' ``surface`` key, the
+#: studies, their figures and reports read this registry.
+SURFACE_TABLE = {s.name: s for s in (
+    Surface("hard", 0.02, 0.005, "hard floor", "hard smooth floor", "-", "full", "x", 6.0, "Table I"),
+    Surface("carpet", 0.035, 0.015, "carpet", "carpet", "--", "none", "+", 8.0, "Table I"),
+)}
+
+
+def surface(name: str) -> Surface:
+    """The registered surface ``name`` (SURFACE_TABLE); an unknown name is refused, naming the allowed."""
+    if name not in SURFACE_TABLE:
+        raise ParameterError(f"surface = {name!r} is unknown; allowed: {', '.join(SURFACE_TABLE)}")
+    return SURFACE_TABLE[name]
+
+
+def surface_names() -> tuple:
+    """The registered surfaces' names, in order."""
+    return tuple(SURFACE_TABLE)
+
+
+class _Coefficients(Mapping):
+    """name -> {"f_rf", "f_rr"} of every registered surface: a view of SURFACE_TABLE (never a copy)."""
+
+    def __getitem__(self, name):
+        return SURFACE_TABLE[name].coefficients
+
+    def __iter__(self):
+        return iter(SURFACE_TABLE)
+
+    def __len__(self):
+        return len(SURFACE_TABLE)
+
+    def __repr__(self):
+        return f"SURFACES({dict(self)!r})"
+
+
+#: The registered surfaces' coefficients by name (a view of SURFACE_TABLE).
+SURFACES = _Coefficients()
 
 
 def unit(name: str) -> str:
     """Unit of an entry of p (the layout's, so kappa is 1/m)."""
     return P_LAYOUT.unit(name)
-
-
-def _surface_name(surface: str) -> str:
-    if surface not in SURFACES:
-        raise ParameterError(f"surface = {surface!r} is unknown; allowed: {', '.join(SURFACES)}")
-    return surface
 
 
 def _check_name(name: str, source: str = "") -> None:
@@ -238,7 +317,11 @@ def as_number(name: str, value, unit: str, error=ParameterError) -> float:
     """``value`` as a float; a bool, text or anything else that is not a plain number is refused."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
         raise error(f"{name} = {value!r} is not a number: give a plain number in {unit} (SI, no unit text)")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:                           # an integer beyond the largest double
+        raise error(f"{name} = an integer of {len(str(abs(int(value))))} digits is not a number of the model: "
+                    f"give a plain number in {unit} (SI, a double: at most about 1.8e308)") from None
 
 
 def range_text(m) -> str:
@@ -257,7 +340,9 @@ def _check(f, value) -> None:
 
 def check_value(name: str, value, m, error=ParameterError) -> float:
     """``value`` as a float, refused (naming ``name``, the value, unit and range) unless it is a finite
-    number in the range of the metadata ``m`` (keys unit, lo, hi, lo_open, hi_open, doc)."""
+    number in the range of the metadata ``m`` (keys unit, lo, hi, lo_open, hi_open, doc): the ranges the
+    generated C's castor_p_check applies too. The model's range of its magnitude is checked where input
+    enters (`castor_casadi.limits.check_model`: files, --set)."""
     value = as_number(name, value, m["unit"], error)
     if value == INF and m.get("inf"):           # a parameter whose inf means "absent" (m["inf"] says what)
         return value

@@ -14,8 +14,8 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import math
+import os
 import re
-import tomllib
 from pathlib import Path
 
 from ..parameters import ParameterError, Parameters, check_value
@@ -40,13 +40,12 @@ def _at(where: str):
 
 
 def from_toml(path) -> Chair:
+    from ..limits import read_toml                  # a regular file, bounded, not empty (issue 24)
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ChairError(f"{path}: not valid TOML: {exc}") from None
-    except UnicodeDecodeError:
-        raise ChairError(f"{path}: not a text file (TOML is UTF-8 text)") from None
+        data = read_toml(path, "a chair file")
+    except ParameterError as exc:
+        raise ChairError(str(exc)) from None
     return from_mapping(data, str(path), default_name=_name_from(path.stem))
 
 
@@ -93,7 +92,8 @@ def from_mapping(data: dict, source: str = "mapping", default_name: str = "chair
     castors = [_component(Castor, t, i, mode, source) for i, t in enumerate(_tables(data, "castor", source))]
     wheels = [_component(FixedWheel, t, i, mode, source) for i, t in enumerate(_tables(data, "wheel", source))]
     with _at(source):
-        return Chair(name, parts["chair"], tuple(castors), tuple(wheels), mode, parts["environment"], parts["use"])
+        chair = Chair(name, parts["chair"], tuple(castors), tuple(wheels), mode, parts["environment"], parts["use"])
+    return chair
 
 
 def _design_floor(data: dict) -> tuple[dict, dict]:
@@ -112,9 +112,13 @@ def _design_floor(data: dict) -> tuple[dict, dict]:
 
 
 def _tables(data: dict, key: str, source: str) -> list:
+    from ..limits import MAX_WHEELS
     tables = data.get(key, [])
     if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
         raise ChairError(f"{source}: {key} must be an array of tables [[{key}]], one per {key}")
+    if len(tables) > MAX_WHEELS:
+        raise ChairError(f"{source}: {len(tables)} [[{key}]] tables; allowed: at most {MAX_WHEELS} per chair (its "
+                         "model and compiled C grow with every one)")
     return tables
 
 
@@ -163,7 +167,14 @@ def _support(keys: dict, mode: str, kind: str):
 
 
 def _checked(key: str, value, meta) -> float:
-    return check_value(key, value, meta, ChairError)
+    """A number of the file: in its range and within the model's (`limits.model_refusal`: checked
+    before the chair is built, whose statics a spring of 1e308 N/m would make singular)."""
+    from ..limits import model_refusal
+    value = check_value(key, value, meta, ChairError)
+    reason = model_refusal(key, value, meta)
+    if reason:
+        raise ChairError(reason)
+    return value
 
 
 def _no_more(table: dict, allowed) -> None:
@@ -226,3 +237,18 @@ def load_chair(name_or_path) -> Chair:
         return from_toml(text)
     return builtin(text)                    # refused, listing the built-ins
 
+
+
+def as_design(design):
+    """A design as the library takes it: a built-in chair's name or a chair file (a str or path) loaded
+    (`load_chair`); a Chair or thesis Parameters as it is."""
+    if isinstance(design, (str, os.PathLike)):
+        return load_chair(design)
+    return design
+
+
+def as_chair(design) -> Chair:
+    """`as_design`, with thesis Parameters as their thesis-shaped chair (`Chair.from_parameters`), for
+    what runs on chair models only."""
+    design = as_design(design)
+    return Chair.from_parameters(design) if isinstance(design, Parameters) else design

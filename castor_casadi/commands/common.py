@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ..limits import KAPPA_MAX, check_changes, check_model, integer, number
 from ..parameters import SURFACES, ParameterError, Parameters
 
 
@@ -26,44 +27,50 @@ def split_assignment(item: str, option: str, form: str, example: str) -> tuple[s
 
 
 def parse_assignments(items) -> dict:
+    """``--set NAME=VALUE`` items as {NAME: float}; VALUE in ASCII digits (`limits.number`: ``١`` is not 1)."""
     changes = {}
     for item in items:
         name, value = split_assignment(item, "--set", "NAME=VALUE", "phi_x=0.1")
+        if not name:
+            raise ParameterError(f"--set {item!r}: no NAME; expected NAME=VALUE, e.g. --set phi_x=0.1")
         try:
-            changes[name] = float(value)
-        except ValueError:
-            raise ParameterError(f"--set {item!r}: {value!r} is not a number (SI units, no unit text)") from None
+            changes[name] = number(value, f"--set {item!r}:")
+        except ParameterError:
+            raise ParameterError(f"--set {item!r}: {value!r} is not a number (SI units, no unit text, ASCII "
+                                 "digits)") from None
     return changes
 
 
-def parse_curvatures(text: str, option: str = "--curvature", max_points: int | None = None) -> np.ndarray:
-    """Curvatures 1/r_turn in 1/m: ``K``, ``K1,K2,...`` or ``START:STOP:N`` (N >= 1), all finite; at
-    most ``max_points`` of them (checked before any array is built)."""
+def parse_curvatures(text: str, option: str = "--curvature", max_points: int | None = None,
+                     max_abs: float = KAPPA_MAX) -> np.ndarray:
+    """Curvatures 1/r_turn in 1/m: ``K``, ``K1,K2,...`` or ``START:STOP:N`` (N >= 1), in ASCII digits,
+    all finite and at most ``max_abs`` in magnitude (the model's curvature limit by default); at most
+    ``max_points`` of them (checked before any array is built)."""
     parts = text.split(":")
     try:
         if len(parts) == 3:
-            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+            start, stop, n = number(parts[0], option), number(parts[1], option), integer(parts[2], option)
             if max_points is not None and n > max_points:
                 raise ParameterError(f"{option} {text!r}: N = {n} points is more than the {max_points} "
                                      "one run solves; split the range into several runs")
-            if n >= 1 and math.isfinite(start) and math.isfinite(stop):
+            if n >= 1 and all(math.isfinite(v) and abs(v) <= max_abs for v in (start, stop)):
                 return np.linspace(start, stop, n)
         elif len(parts) == 1:
-            values = np.array([float(v) for v in text.split(",")])
-            if values.size and np.all(np.isfinite(values)):
+            values = np.array([number(v, option) for v in text.split(",")])
+            if values.size and np.all(np.isfinite(values)) and np.all(np.abs(values) <= max_abs):
                 return values
-    except ParameterError:
-        raise
-    except ValueError:
-        pass
-    raise ParameterError(f"{option} {text!r}: expected K, K1,K2,... or START:STOP:N (N >= 1), in 1/m")
+    except ParameterError as exc:
+        if "points is more than" in str(exc):
+            raise
+    raise ParameterError(f"{option} {text!r}: expected K, K1,K2,... or START:STOP:N (N >= 1), in 1/m, each "
+                         f"finite within [-{max_abs:g}, {max_abs:g}] 1/m (ASCII digits)")
 
 
 def design_from_args(args) -> Parameters:
     params = Parameters.from_toml(args.config) if args.config else Parameters()
     if args.surface:
         params = params.on(args.surface)
-    return params.with_(**parse_assignments(args.set))
+    return check_model(params.with_(**check_changes(params, parse_assignments(args.set))))
 
 
 #: the floor's parameters (rad): a chair's, not the thesis Parameters' (the thesis's floor is level)
@@ -76,11 +83,10 @@ def floor_given(args) -> bool:
     if any(name in FLOOR_NAMES for name in parse_assignments(args.set)):
         return True
     if getattr(args, "config", None):
-        import tomllib
-        from pathlib import Path
+        from ..limits import read_toml
         try:
-            data = tomllib.loads(Path(args.config).read_text())
-        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+            data = read_toml(args.config)           # bounded: no FIFO, device or oversized file is read
+        except (OSError, ValueError):
             return False                            # the reader's own message follows
         env = data.get("environment")
         return any(k in data or (isinstance(env, dict) and k in env) for k in FLOOR_NAMES)
@@ -102,10 +108,11 @@ def add_chair_option(parser: argparse.ArgumentParser) -> None:
 
 def chair_from_args(args, then=None):
     """The chair of --chair (default: the thesis's, or the design file of --config as the thesis-shaped
-    chair) on --surface with --set applied. A refused chair, file or name raises ChairError (a
-    ValueError: the CLI's one-line error, exit status 2). ``then`` (chair -> chair, e.g. realistic castor
-    masses) is applied after the --set of every parameter but the castors' compliances (C_alpha, sigma_r,
-    k_lat, c_lat, a_fc), which come last, so that they find the masses they need and override ``then``'s."""
+    chair) on --surface with --set applied, within the model's range (`limits.check_model`). A refused
+    chair, file or name raises ChairError (a ValueError: the CLI's one-line error, exit status 2). ``then``
+    (chair -> chair, e.g. realistic castor masses) is applied after the --set of every parameter but the
+    castors' compliances (C_alpha, sigma_r, k_lat, c_lat, a_fc), which come last, so that they find the
+    masses they need and override ``then``'s."""
     from ..chair import Chair, ChairError, builtin, load_chair
     if args.chair and args.config:
         raise ChairError(f"--chair {args.chair} and --config {args.config}: give one (--chair also reads "
@@ -118,13 +125,21 @@ def chair_from_args(args, then=None):
         chair = builtin("thesis")
     if args.surface:
         chair = chair.on(args.surface)
-    changes = parse_assignments(args.set)
+    changes = check_changes(chair, parse_assignments(args.set))
     if then is None:
-        return chair.with_(**changes)
+        return check_model(chair.with_(**changes))
     from ..chair.chair import COMPLIANCE_ENTRIES
     late = {k: v for k, v in changes.items() if k.rpartition(".")[2] in COMPLIANCE_ENTRIES}
     chair = then(chair.with_(**{k: v for k, v in changes.items() if k not in late}))
-    return chair.with_(**late)
+    return check_model(chair.with_(**late))
+
+
+def design_of_args(args):
+    """The design the options name: with --chair or an inclined floor the Chair (`chair_from_args`,
+    `uses_chair`), else the thesis Parameters of --config, --surface and --set (`design_from_args`).
+    Either goes to the library as it is (the library routes it: castor_casadi.steady.target, simulation,
+    static)."""
+    return chair_from_args(args) if uses_chair(args) else design_from_args(args)
 
 
 def jsonable(value):

@@ -147,8 +147,8 @@ def test_reference_chair_is_the_users_chair_with_upright_castors_pushed_from_beh
     assert set(res.result.design) == {f"fr.{g}" for g in ("phi_x", "phi_y", "sigma", "L_ex", "L_ey", "L_df")}
     other = tmp_path / "ref.toml"                                      # --reference FILE.toml: at its own b_P
     other.write_text(CHAIR_FILE.replace('b_P = 0.0', 'b_P = 0.1'))
-    assert design(chair_file, reference=load_chair(other), stable_from="off", **QUICK).summary.reference_chair.body.b_P \
-        == 0.1
+    theirs = design(chair_file, reference=load_chair(other), stable_from="off", **QUICK)
+    assert theirs.summary.reference_chair.body.b_P == 0.1
 
 
 def test_a_chair_with_several_upright_castors_and_no_mark_is_refused(chair_file, tmp_path):
@@ -174,10 +174,11 @@ def test_the_criterion_is_exact_in_v_squared_and_its_tangent_is_the_derivative(t
 
 
 def test_an_unstable_design_is_repaired_by_the_constraint(today, main_job):
-    """Without the constraint (today's main job) the design turns away hands-off at 0.8 m/s (the eigenvalues:
-    critical speed 0.934 m/s, growth +0.50 1/s at 0.8 m/s); the default main job (--stable-from v_wc) is stable from below 0.8 m/s to 1.5 m/s
-    on both floors, and the criterion's critical speed agrees with the eigenvalues' to 2e-3 relative (the
-    castors' inertia under the chair's acceleration, which the criterion leaves out; within the 1 % margin)."""
+    """Without the constraint (today's main job) the design turns away hands-off at 0.8 m/s (the
+    eigenvalues: critical speed 0.934 m/s, growth +0.50 1/s at 0.8 m/s); the default main job
+    (--stable-from v_wc) is stable from below 0.8 m/s to 1.5 m/s on both floors, and the criterion's
+    critical speed agrees with the eigenvalues' to 2e-3 relative (the castors' inertia under the chair's
+    acceleration, which the criterion leaves out; within the 1 % margin)."""
     free = hands_off.analyse(today.chair, "hard")
     assert free.growth_rate == pytest.approx(0.499, abs=2e-3)          # the issue: +0.50 1/s at 0.8 m/s
     assert [c.speed for c in free.critical_speeds] == pytest.approx([0.9339], abs=1e-3)

@@ -19,6 +19,10 @@ from ..parameters import ParameterError
 from . import free as _free
 from .registry import IPOPT_STRAIGHT, MAIN_JOB, REGISTRY
 
+#: whether the design's steady states take a castor's compliances (tyre slip, a sprung mount): not today,
+#: such a chair is refused (design/answer.py `leaves_out` reads it)
+STEADY_COMPLIANCES = False
+
 
 @dataclass
 class Plan:
@@ -50,6 +54,10 @@ class Plan:
     @property
     def n_scen(self) -> int:
         return len(self.scenarios)
+
+
+#: the sections of the designer's answer in the JSON (design/answer.py)
+ANSWER_KEYS = ("stability", "tolerance_verdict", "occupant", "bounds", "flutter", "slopes", "leaves_out")
 
 
 @dataclass
@@ -87,7 +95,14 @@ class DesignResult:
                    conflicts=self.conflicts, push_vs_P_f=self.push_vs_P_f, timings=self.timings,
                    problem=self.problem)
         if self.scenarios:
-            out["scenarios"] = [dict(s) for s in self.scenarios]
+            b = self.chair.body.b_P if self.chair is not None else None
+            out["scenarios"] = [dict(s, b_P_chosen=s.get("b_P_chosen", b)) for s in self.scenarios]
+        if self.result is not None and self.result.b_P is not None and not isinstance(self.result.b_P, list):
+            out["b_P_chosen"] = self.result.b_P          # the chosen push position (b_P: the same, kept)
+        answer = self.summary.answer if self.summary is not None else {}
+        for key in ANSWER_KEYS:
+            if key in answer:
+                out[key] = answer[key]
         return out
 
 
@@ -134,7 +149,7 @@ def design(chair=None, *, objective: str = MAIN_JOB, **options):
         raise ParameterError(f"chair {chair.name} stands on an inclined floor (grade, cross_slope): the optimiser "
                              "designs on the level floor; give the floor to steady, simulate or stability "
                              "(docs/slopes.md)")
-    if chair.structure.compliant:                  # tyres that slip, sprung mounts (issue 20)
+    if chair.structure.compliant and not STEADY_COMPLIANCES:      # tyres that slip, sprung mounts (issue 20)
         names = ", ".join(name for name, _ in chair.structure.compliant)
         raise ParameterError(f"chair {chair.name}: castor {names} has compliances (a tyre that slips, a sprung mount "
                              "or an offset fork mass): the optimiser's steady states hold every castor to the "
@@ -150,14 +165,18 @@ def design(chair=None, *, objective: str = MAIN_JOB, **options):
         raise ParameterError("nothing to optimise: free names no design variable and b_P is fixed")
     touched = {e.split(".", 1)[0] for e in plan.entries if "." in e}
     plan.modified = tuple(c.name for c in chair.castors if c.name in touched) or modified_castors(chair)
-    plan.box, plan.reasons = _free.box(chair, plan.entries, values["bounds"], source)
+    plan.box, plan.reasons = _free.box(chair, plan.entries, values["bounds"], source, values["bound_rules"])
     min_trail = _free.positive_or_none("min_trail", values["min_trail"], "m")
     if min_trail is None:
         raise ParameterError("min_trail = None; allowed: a positive finite number (m)")
     values["min_trail"] = min_trail
     _free.check_fixed_geometry(chair, plan.entries, min_trail)
     if plan.push_mode != "fixed":
-        plan.b_lo, plan.b_hi = _free.push_range(chair, values["bounds"], values["bar_length"], values["clearance"])
+        plan.b_lo, plan.b_hi = _free.push_range(chair, values["bounds"], values["bar_length"], values["clearance"],
+                                                values["tyre_width"])
+        if not (values["bounds"] and "b_P" in values["bounds"]) and (values["clearance"] or values["tyre_width"]):
+            from .bounds import push_lower
+            plan.reasons["b_P"] = push_lower(chair, values["clearance"], values["tyre_width"])[1]
     else:
         plan.b_lo, plan.b_hi = _free.wheel_b(chair), float(values["bar_length"])
     reg = values["regularisation"]
@@ -233,6 +252,9 @@ def _solve(plan, obj, blocks, t0, t_build):
                f"; no single block's relaxation makes it solvable; at IPOPT's point of least infeasibility "
                f"these blocks conflict: {', '.join(involved)}" if involved else "")
         msg = (f"design FAILED (unattainable request): {res.message}{why}" if not r.chk.ipopt_ok else res.message)
+        missing = getattr(obj, "missing", None)
+        if missing is not None and not r.chk.ipopt_ok:
+            msg += missing(plan, conflict or involved)
         timings["conflicts"] = time.perf_counter() - t_solve
         return DesignResult(False, msg, msg, res, objective=plan.objective, conflicts=conflict or involved,
                             timings=timings, problem=problem)

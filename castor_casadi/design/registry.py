@@ -111,6 +111,40 @@ def numbers(text: str) -> tuple:
     return tuple(float(v) for v in parse_curvatures(text, "a list"))
 
 
+def speed_or_off(text):
+    """--stable-from: a speed in m/s, v_wc (the chair's speed) or off."""
+    from ..parameters import ParameterError
+    if text in ("off", "v_wc"):
+        return text
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        raise ParameterError(f"--stable-from {text!r}: allowed: a speed in m/s, v_wc (the chair's speed) or off") \
+            from None
+
+
+def tolerances(text) -> str:
+    """--tolerances ANGLE:LENGTH: SI numbers (rad, m) or with a unit (deg, rad; mm, m), e.g. 0.5deg:1mm."""
+    from ..parameters import ParameterError
+    parts = str(text).split(":")
+    out = []
+    units = ({"deg": 3.141592653589793 / 180, "rad": 1.0, "": 1.0}, {"mm": 1e-3, "m": 1.0, "": 1.0})
+    try:
+        if len(parts) == 2:
+            for part, table in zip(parts, units):
+                part = part.strip()
+                unit = next(u for u in sorted(table, key=len, reverse=True) if part.endswith(u))
+                value = float(part[:len(part) - len(unit)]) * table[unit]
+                if not value > 0 or value == float("inf"):
+                    raise ValueError
+                out.append(value)
+            return out[0], out[1]
+    except ValueError:
+        pass
+    raise ParameterError(f"--tolerances {text!r}: expected ANGLE:LENGTH, two positive numbers in SI (rad:m) or with "
+                         "units, e.g. 0.5deg:1mm")
+
+
 def reference(text):
     """--reference: upright, thesis or a chair file (loaded as a chair; a design file is the thesis-shaped one)."""
     from ..parameters import ParameterError
@@ -162,7 +196,8 @@ REGISTRY = Registry([
     Objective(TE, "the main job: zero straight-line free moment on every floor at one push position beside the "
                   "chair and the least turning effort against the reference chair (DESIGN.md)",
               _DESIGN + "turning_effort",
-              {"clearance": 0.07, "wheel_clearance": 0.01, "ipopt": IPOPT_MAIN}),
+              {"clearance": 0.07, "tyre_width": 0.025, "wheel_clearance": 0.01, "stable_from": "v_wc",
+               "ipopt": IPOPT_MAIN}),
     Objective(FM, "the least sum of M_P^2 over the scenarios (--curvatures x --surfaces), optionally with "
                   "M_P = 0 in every straight line (--zero-straight)",
               _DESIGN + "free_moment",
@@ -179,6 +214,9 @@ REGISTRY = Registry([
     Option("bounds", "bounds of a decision variable (SI), e.g. --bound L_ey=-0.03:0.03 or --bound b_P=0.3:0.5 "
                      "(default: the buildable table of docs/optimiser.md)", parse=bounds, flag="--bound",
            metavar="NAME=LO:HI", kind="append"),
+    Option("bound_rules", "chair: bounds derived from the chair (design/bounds.py, the default); fixed: the one "
+                          "table of docs/optimiser.md before them (today's main job)", "chair",
+           choices=("chair", "fixed")),
     Option("surfaces", "floor surfaces (default hard,carpet)", ("hard", "carpet"), parse=names),
     Option("bar_length", "push-bar length in m from the symmetry plane: upper bound of b_P (default 0.65; for "
                          "shortest_bar the upper bound of the bar, default 1.0)", 0.65, parse=float, metavar="M"),
@@ -209,10 +247,24 @@ REGISTRY = Registry([
     Option("robust", "none (default): zero straight-line free moment at the chair's load; worst: the least "
                      "worst-case |M_P| over the load range; sum: the least sum of M_P^2 over it", "none",
            choices=("none", "worst", "sum"), objectives=(TE,)),
-    Option("speeds", "speeds v_wc (m/s) of the robust scenario set (with --robust worst or sum)", parse=numbers,
-           metavar="V1,V2,...", objectives=(TE,)),
+    Option("robust_speeds", "speeds v_wc (m/s) of the robust scenario set (with --robust worst or sum)",
+           parse=numbers, metavar="V1,V2,...", objectives=(TE,)),
+    Option("speeds", "the speed band of the hands-off stability (walking speeds), m/s (default 0.3:1.5)",
+           (0.3, 1.5), parse=pair, metavar="LO:HI", objectives=(TE,)),
+    Option("stability_points", "designs of the trade-off front turning effort vs the lowest hands-off-stable "
+                               "speed (default 10; with --no-report 0, unless given)", 10, parse=int,
+           objectives=(TE,)),
     Option("clearance", "the caregiver stands beside the chair: b_P >= b_r1 + clearance, b_r1 the outermost fixed "
                         "wheel's b (default 0.07 m)", 0.0, parse=float, metavar="M", objectives=(TE,)),
+    Option("tyre_width", "width of the outermost fixed wheel's tyre, m: the caregiver stands outside it, b_P >= b + "
+                         "half of it + --clearance (default 0.025 m, a 24 x 1 in tyre)", 0.0, parse=float, metavar="M",
+           objectives=(TE,)),
+    Option("tolerances", "the workshop's tolerances ANGLE:LENGTH of the tolerance verdict, SI or with units, "
+                         "e.g. 0.5deg:1mm (the default) or 0.0044:0.0005", (0.5 * 3.141592653589793 / 180, 1e-3),
+           parse=tolerances,
+           metavar="ANGLE:LENGTH", objectives=(TE,)),
+    Option("flutter", "the report's flutter line (realistic tyres and mounts; --no-report leaves it out)", True,
+           flag="", objectives=(TE,)),
     Option("pareto_points", "points of the Pareto front turning effort vs push position (default 12; with "
                             "--no-report 0: the optimum alone, no front, unless given)", 12, parse=int,
            objectives=(TE,)),
@@ -234,6 +286,13 @@ REGISTRY = Registry([
     Option("castor_stability", "require every castor's steady state stable in every scenario (its eigenvalue "
                                "d delta_dot/d delta <= 0; the result reports unstable scenarios either way)", False,
            kind="flag", block=_BLOCKS + "stability"),
+    Option("stable_from", "hands-off stable at every speed from V (m/s) to the top of --speeds on every floor, "
+                          "with realistic castor masses (a constraint of the NLP; default v_wc, the chair's "
+                          "speed; off: no constraint)", "off", parse=speed_or_off, metavar="V|v_wc|off",
+           objectives=(TE,), block=_BLOCKS + "hands_off"),
+    Option("cross_slopes", "the worst straight-line free moment over a cross-slope band LO:HI (rad, e.g. "
+                           "-0.02:0.02, a pavement's 2 %) becomes part of the objective, relative to the reference "
+                           "chair's", parse=pair, metavar="LO:HI", objectives=(TE,), block=_BLOCKS + "cross_slopes"),
     Option("turning_cap", "turning effort at most X times the reference chair's on every floor", parse=float,
            metavar="X", objectives=(TE,), block=_BLOCKS + "turning_effort"),
     Option("max_F_t", "limit |F_t| of every castor in every scenario (N)", parse=float, flag="--max-F-t",

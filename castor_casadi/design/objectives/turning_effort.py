@@ -83,7 +83,15 @@ class Objective:
 
     def default_free(self, chair) -> tuple:
         """All the buildable geometry of every modified castor, and the push position: with L_ex and L_df
-        free as well the thesis chair's turning effort drops from 2.6x to 0.1x the reference chair's."""
+        free as well the thesis chair's turning effort drops from 2.6x to 0.1x the reference chair's. A chair
+        with several castors says which it modifies (design/chairs.py, `marked_castors`), else it is refused."""
+        from ..chairs import marked_castors
+        if len(chair.castors) > 1 and not marked_castors(chair):
+            names = ", ".join(c.name for c in chair.castors)
+            raise ParameterError(f"chair {chair.name}: no castor to design: none of its castors ({names}) is marked "
+                                 "modify = true and none differs from upright (phi_x, phi_y, sigma, L_ey all 0); "
+                                 "mark the castor(s) to design with modify = true in its [[castor]] table, or name "
+                                 f"the free geometry with --free (e.g. {chair.castors[0].name}.phi_x,...,b_P)")
         return tuple(display(chair, f"{c}.{g}") for c in modified_castors(chair) for g in GEOMETRY) + ("b_P",)
 
     def push_mode(self, plan, push_free: bool) -> str:
@@ -118,13 +126,13 @@ class Objective:
                                      "states (the turning effort is measured against them) are singular at L_ex = 0 "
                                      f"and have no trailing branch for L_ex < 0; allowed: {name} in (0, inf) m")
         surfaces = tuple(v["surfaces"])
-        robust, speeds = v["robust"], v["speeds"]
+        robust, speeds = v["robust"], v["robust_speeds"]
         scen = [Scenario(sf, float(k)) for sf in surfaces for k in K]
         groups = [tuple(range(i * len(K), (i + 1) * len(K))) for i in range(len(surfaces))]
         straight = [i for i, s in enumerate(scen) if s.kappa == 0]
         robust_idx = []
         if speeds is not None and robust == "none":
-            raise ParameterError("speeds belong to the robust scenario set: give robust='worst' or 'sum' too")
+            raise ParameterError("robust_speeds belong to the robust scenario set: give robust='worst' or 'sum' too")
         for s in speeds or ():
             if isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s) or s == 0:
                 raise ParameterError(f"speed v_wc = {s!r} m/s; allowed: finite and != 0")
@@ -157,11 +165,42 @@ class Objective:
             FreeMoment(plan.n_scen) if robust == "sum" else ZeroMoment(plan.straight)
         return [first, TurningEffort(plan.groups, plan.value("turning"))]
 
+    def missing(self, plan, conflicts) -> str:
+        """What is missing when zero straight-line free moment is out of reach: the least straight-line
+        |M_P| the same free variables and bounds reach (the straight-line objective free_moment) and the
+        bounds it ends on."""
+        from ..builder import design
+        if "zero free moment" not in conflicts:
+            return ""
+        v = plan.values
+        names = [plan.names[e] for e in plan.entries] + ["b_P"]
+        bounds = dict(v["bounds"] or {}) | {"b_P": (plan.b_lo, plan.b_hi)}
+        try:
+            best = design(plan.chair, objective="free_moment", free=names, bounds=bounds, surfaces=v["surfaces"],
+                          regularisation=0.0, starts=3, swivel=v["swivel"], min_trail=v["min_trail"])
+        except (ParameterError, RuntimeError):
+            return ""
+        r = best.result
+        if r is None or not r.scenarios:
+            return ""
+        worst = ", ".join(f"{abs(s.M_P):.3g} N m on {s.surface}" for s in r.scenarios)
+        at = [a for a in r.active_detail if a["kind"] == "variable" and not a["reason"].startswith(AUXILIARY)]
+        ends = ", ".join(f"{a['name']} at its {a['bound']} bound" for a in at) or "no bound"
+        geometry = [g for g in ("L_ey", "L_ex", "sigma", "phi_y", "phi_x") if not any(
+            plan.names[e].endswith(g) for e in plan.entries)]
+        hint = (f"free more of the castor's geometry ({', '.join(geometry)}: the lateral trail L_ey gives the rolling "
+                "resistance the floor-dependent arm that one push position on two floors needs)" if geometry else
+                "widen the bounds that hold it (--bound) or move the push range (--bound b_P=LO:HI)")
+        return (f". What is missing: with these free variables and bounds the least straight-line free moment is "
+                f"{worst} (the least sum of M_P^2, objective free_moment), with {ends}; {hint}")
+
     def problem(self, plan) -> dict:
         v = plan.values
         return {"robust": v["robust"], "curvature_band": list(v["curvature_band"]),
                 "collocation_curvatures": plan.extra.K.tolist(), "P_f_range": list(v["P_f_range"]),
-                "speeds": None if v["speeds"] is None else [float(s) for s in v["speeds"]],
+                "speeds": None if v["robust_speeds"] is None else [float(s) for s in v["robust_speeds"]],
+                "robust_speeds": None if v["robust_speeds"] is None else [float(s) for s in v["robust_speeds"]],
+                "speed_band": list(v["speeds"]), "stable_from": plan.limits.get("stable_from"),
                 "reference": v["reference"] if isinstance(v["reference"], str) else "file"}
 
     def finish(self, plan, run, req, res, timings) -> Finish:
@@ -179,6 +218,11 @@ class Objective:
         t2 = time.perf_counter()
         summary, push_vs_P_f, every = _summary(res, req, plan, pareto)
         timings["summary"] = time.perf_counter() - t2
+        from ..answer import evaluate
+        answer = evaluate(plan, run, req, res, summary, timings)
+        summary = replace(summary, answer=answer, tolerances=plan.limits.get("tolerances"))
+        every = [dict(s, grade=0.0, cross_slope=0.0, floor="level") for s in every] + [
+            dict(s, P_f=summary.load, v_wc=summary.chair.use.v_wc) for s in answer["slopes"]]
         verdict = _verdict(res, summary, push_vs_P_f, v["robust"], v["reference"])
         summary = replace(summary, verdict=verdict)
         return Finish(verdict=verdict, summary=summary, pareto=pareto, active=summary.active,
@@ -263,6 +307,8 @@ def _verdict(res, summary, push_vs_P_f, robust, reference) -> str:
                       f"at P_f = {x[-1]['P_f']:.3g}" for sf, x in by.items())
     lines.append(f"The zero-moment push position moves with the occupant's load: {moves} (no castor gives "
                  "zero free moment for every P_f at one push position).")
+    from ..answer import lines as answer_lines
+    lines += answer_lines(summary.answer, chair.use.v_wc)
     if summary.active:
         from ..summary import unit_of
         act = "; ".join(f"{a['name']} at its {a['bound']} bound {a['value']:.4g} {unit_of(a['name'])} "

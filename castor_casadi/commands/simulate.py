@@ -84,7 +84,7 @@ def run(args) -> int:
             print(f"castor {c['name']}: delta = {c['delta']:.6f} rad   z_D = {c['z_D']:.6f} m   "
                   f"F_t = {c['F_t']:.6f} N   F_n = {c['F_n']:.6f} N")
         print(f"F_P = {f['F_P']:.6f} N   M'_P = {f['M_prime_P']:.6f} N m   (M'_-P = {f['M_minus_P']:.6f} N m)")
-    b_P = design.body.b_P if chair else design.b_P           # M_P at the push position (Eq. 20)
+    b_P = getattr(design, "body", design).b_P             # M_P at the push position (Eq. 20): a chair or Parameters
     print(f"M_P = {f['M_prime_P'] + b_P * f['F_P']:.6f} N m at the push position b_P = {b_P:.6f} m "
           "(M_P = M'_P + b_P F_P, Eq. 20)")
     if "wheels" in f:

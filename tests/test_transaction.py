@@ -160,6 +160,15 @@ def test_an_exception_or_interrupt_inside_commits_nothing(tmp_path, monkeypatch)
 
 def test_a_sigint_inside_a_commit_is_raised_after_it(tmp_path, monkeypatch):
     """Outside the command line too (the default SIGINT handler): the commit completes first."""
+    # Python's own handler, whatever this process inherited (a shell's background job starts with SIGINT ignored)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _sigint_inside_a_commit(tmp_path, monkeypatch)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _sigint_inside_a_commit(tmp_path, monkeypatch):
     out = _old_folder(tmp_path)
     real = os.replace
 

@@ -26,15 +26,10 @@ def _fresh_folders(monkeypatch):
     monkeypatch.setattr(io, "_cleaned", set())
 
 
-def _optimise_files() -> list:
-    from castor_casadi.design.figures import FIGURES
-    return ["optimum.toml", "DESIGN.md", "design.toml"] + [f"figures/{stem}.png" for stem in FIGURES]
-
-
 # (command line with {out}, the files it writes into {out}: None, those of a first run)
 COMMANDS = [
     ("simulate --t-end 0.05 --out {out}", ["simulation.csv", "simulation.png"]),
-    ("optimise --starts 1 --pareto-points 0 --out {out}", _optimise_files()),
+    ("optimise --starts 1 --pareto-points 0 --out {out}", None),    # DESIGN.md, optimum.toml, figures, drawings
     ("study sim2 --coarse --workers 0 --out {out}", None),          # REPORT.md, 16 CSVs, a figure, headline.json
 ]
 
@@ -52,7 +47,7 @@ def test_ctrl_c_inside_a_slowed_commit_completes_it(tmp_path, command, names):
         subprocess.run([sys.executable, "-m", "castor_casadi", *command.format(out=out).split()], cwd=ROOT,
                        env=dict(env, CASTOR_CASADI_COMMIT_DELAY="0"), check=True, capture_output=True)
         names = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
-        assert "REPORT.md" in names and len(names) > 10
+        assert ("REPORT.md" in names or "DESIGN.md" in names) and len(names) > 10
         env["CASTOR_CASADI_COMMIT_DELAY"] = "0.1"
     for name in names:
         (out / name).parent.mkdir(parents=True, exist_ok=True)

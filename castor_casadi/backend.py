@@ -190,15 +190,24 @@ def _plan(f: ca.Function, jacobian):
     return src, command, cache_dir().absolute() / f"{f.name()}_{digest}.so"
 
 
+def _compiler_words(command: list) -> int:
+    """How many leading words of `command` run the compiler: those up to and including `compiler()`'s
+    (``ccache gcc``; a wrapper before it, as the design NLP's supervised background compile has), else 1."""
+    cc = list(compiler() or ())
+    for i in range(len(command) - len(cc) + 1 if cc else 0):
+        if command[i:i + len(cc)] == cc:
+            return i + len(cc)
+    return 1
+
+
 def _build(src: str, command: list, name: str, target: Path, cold: tuple = ()) -> None:
     """Compile `src` in a private temporary folder next to `target` (`compile_c.build`: huge functions in
     segments, the pieces in parallel, on relative file names, so that every build gives the same bytes),
     then write the library and its SHA-256 record into place."""
     from .compile_c import build
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".build-{os.getpid()}-") as tmp:
-        cc = list(compiler() or ())
         data = build(src, command, name, Path(tmp), target.name, str(target.parent), lanes=native(),
-                     n_cc=len(cc) if cc and command[:len(cc)] == cc else 1, cold=cold)
+                     n_cc=_compiler_words(command), cold=cold)
     write_private(target, data)
     write_private(record_path(target), hash_record(data, target.name))
 

@@ -174,7 +174,8 @@ STARTUP_SECONDS = 60
 #: when its parent, the detached compile, dies (Linux: PR_SET_PDEATHSIG delivers SIGTERM)
 SUPERVISOR = """
 import ctypes, os, signal, subprocess, sys
-os.setpgid(0, 0)
+if os.getsid(0) != os.getpid():          # a session leader (compile_c starts it so) leads its group already
+    os.setpgid(0, 0)
 signal.signal(signal.SIGTERM, lambda *_: os.killpg(0, signal.SIGKILL))
 ctypes.CDLL(None).prctl(1, signal.SIGTERM)
 if os.getppid() != int(sys.argv[1]):

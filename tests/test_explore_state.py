@@ -181,7 +181,8 @@ def test_explore_slopes_and_tyres():
 def test_explore_command_refuses_bad_input_in_one_line(capsys):
     from castor_casadi.cli import main
     assert main(["explore", "--no-browser", "--port", "0"]) == 2
-    assert capsys.readouterr().err == "castor-casadi explore: error: --port 0: allowed 1-65535\n"
+    assert capsys.readouterr().err == ("castor-casadi explore: error: --port = 0: allowed 1 to 65535 "
+                                       "(a local TCP port)\n")
     assert main(["explore", "--no-browser", "--chair", "nope"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("castor-casadi explore: error: chair = 'nope' is not a built-in chair")

@@ -179,6 +179,7 @@ OPTIONS = {
     # others
     ("study", "--workers"): Count(0, 64, "figure processes; 0: none"),
     ("bench", "--repeat"): Count(1, 1000),
+    ("explore", "--port"): Count(1, 65535, "a local TCP port"),
 }
 #: options whose command checks the range itself (with messages its tests know): ASCII only here
 OWN_CHECK = {("stability", "--speed"), ("stability", "--speeds"), ("stability", "--trails"),

@@ -199,8 +199,11 @@ class ChairLinearisation:
             heading = stiffness <= tol * weight
         return int(heading) + (self.caregiver == "free" and kappa == 0)
 
-    def operating_point(self, chair, v_wc: float, kappa: float = 0.0, branch: str = "trailing") -> OperatingPoint:
-        """The steady motion of ``chair`` at speed ``v_wc`` > 0 and curvature ``kappa``."""
+    def operating_point(self, chair, v_wc: float, kappa: float = 0.0, branch: str = "trailing",
+                        rigid=None) -> OperatingPoint:
+        """The steady motion of ``chair`` at speed ``v_wc`` > 0 and curvature ``kappa``, from the rigid castors'
+        steady state ``rigid`` (steady.ChairSteadyState of ``chair.without_compliances()`` at that point;
+        default: solved here on ``branch``)."""
         from .. import steady
         if not (isinstance(v_wc, (int, float)) and math.isfinite(v_wc) and v_wc > 0):
             raise ValueError(f"v_wc = {v_wc!r} m/s; allowed: finite speeds > 0 (the castors trail their stems)")
@@ -211,7 +214,8 @@ class ChairLinearisation:
                              "coordinates (x_B_dot, y_B_dot rotate); use frame='body'")
         if chair.structure != self.structure:
             raise ValueError(f"chair {chair.name}: its structure is not the one this linearisation was built for")
-        s = steady.solve(chair.without_compliances(), kappa=kappa, v_wc=v_wc, branch=branch)
+        s = rigid if rigid is not None else steady.solve(chair.without_compliances(), kappa=kappa, v_wc=v_wc,
+                                                         branch=branch)
         m = self.model
         Lq, Lp = m.layouts["q"], m.layouts["p"]
         q0 = np.zeros(len(Lq))
@@ -358,27 +362,16 @@ class CompliantCastor:
 
 
 def compliant_steady(chair, v_wc: float, kappa: float = 0.0, branch: str = "trailing") -> dict:
-    """The steady motion of ``chair`` with its castors' compliances (the prescribed motion's, `_SlipRefinement`):
-    per castor a `CompliantCastor`, and the caregiver's F_P and M'_P. In a straight line it is the rigid
-    castors' wherever F_t = 0 (an upright castor); in a turn a tyre's slip angle alpha = -asin(F_t / C_alpha)
-    appears and a sprung mount deflects under the castor's lateral load (its tyre's F_t, the b2 part of its
-    rolling resistance and its centripetal force), k_lat y_D."""
-    lin = linearisation(chair.structure, "constraint")
-    op = lin.operating_point(chair, v_wc, kappa, branch)
-    m = lin.model
-    outputs = [ca.vertcat(part.outputs.get("F_t", 0), part.outputs.get("alpha", 0)) for part in
-               (m.system[c] for c in m.castors)]
-    f = ca.Function("compliant_outputs", [m.q, m.qd, m.p], [ca.horzcat(*outputs), m.reaction_expr])
-    per, reactions = (np.asarray(x, float) for x in f(op.q0, op.qd0, op.p))
-    Lq, reactions = m.layouts["q"], m.layouts["reactions"].unpack(reactions.ravel())
-    castors = []
-    for i, c in enumerate(m.castors):
-        y = m.binding.suffix(c)
-        F_t = per[0, i] if f"J_t{y}" in Lq or "F_t" in m.system[c].outputs else reactions[m.name("F_t", c)]
-        castors.append(CompliantCastor(c, float(op.q0[Lq.index(m.name("delta", c))]), float(F_t),
-                                       float(per[1, i]), float(op.q0[Lq.index(f"y_D{y}")]) if f"y_D{y}" in Lq
-                                       else 0.0))
-    return {"castors": castors, "F_P": float(reactions["F_P"]), "M_prime_P": float(reactions["M_prime_P"])}
+    """The steady motion of ``chair`` with its castors' compliances (castor_casadi.steady.solve, which
+    refines the rigid castors' state by `_SlipRefinement`): per castor a `CompliantCastor`, and the
+    caregiver's F_P and M'_P. In a straight line it is the rigid castors' wherever F_t = 0 (an upright
+    castor); in a turn a tyre's slip angle alpha = -asin(F_t / C_alpha) appears and a sprung mount deflects
+    under the castor's lateral load (its tyre's F_t, the b2 part of its rolling resistance and its
+    centripetal force), k_lat y_D."""
+    from .. import steady
+    s = steady.solve(chair, kappa=kappa, v_wc=v_wc, branch=branch)
+    castors = [CompliantCastor(c.name, c.delta, c.F_t, c.alpha or 0.0, c.y_D or 0.0) for c in s.castors]
+    return {"castors": castors, "F_P": s.F_P, "M_prime_P": s.M_prime_P}
 
 
 @functools.lru_cache(maxsize=None)

@@ -87,6 +87,14 @@ _CASTOR_OUT = (
     Entry("flags", "-", "", "", "bit mask of the castor's steady_checks.FLAGS (flags.py)"),
 )
 CASTOR_OUT_NAMES = tuple(e.name for e in _CASTOR_OUT)
+#: a castor's outputs beside those above where the castors slip or give (C_alpha, k_lat; compliant.py): JSON
+#: keys of each castor, CSV columns ``NAME.alpha``, ``NAME.y_D``, the table's columns
+COMPLIANT_OUT = Layout("steady_compliant_out", [
+    Entry("alpha", "rad", "alpha", "", "slip angle of the contact point's velocity against the rolling direction "
+          "l, sin(alpha) = v_C . t / |v_C| (0: a tyre that does not slip)"),
+    Entry("y_D", "m", "y_D", "", "slide of the mount D along b2 on its lateral spring (0: a rigid mount)"),
+], "a castor's slip angle and mount slide in the steady state (castor_casadi.steady.compliant)")
+COMPLIANT_KEYS = tuple(COMPLIANT_OUT.names)
 
 
 class Options(NamedTuple):

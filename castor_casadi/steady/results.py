@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..steady_checks import FLAGS, warning_texts
+from .equations import COMPLIANT_KEYS
 
 #: chair-level keys of `ChairSteadyState.as_json` (for a chair with one castor the castor's
 #: steady_state.JSON_KEYS are added at the top level as well)
@@ -21,6 +22,8 @@ CHAIR_JSON_KEYS = ("F_P", "M_prime_P", "M_minus_P", "b_P", "M_P", "F_rear_latera
                    "eigenvalue", "residual")
 CASTOR_JSON_KEYS = ("name", "delta", "z_D", "F_t", "F_l", "F_n", "stable", "eigenvalue", "branch")
 ONE_CASTOR_KEYS = ("delta", "z_D", "F_t", "F_l", "F_n")
+#: a chair whose castors slip or give: each castor's COMPLIANT_KEYS (alpha, y_D) follow CASTOR_JSON_KEYS
+#: (and ONE_CASTOR_KEYS at the top level)
 
 
 @dataclass(frozen=True)
@@ -44,9 +47,16 @@ class CastorState:
     F_B1_D: float | None = None        # with the term split (``terms``): Eqs. 30-32 of this castor
     F_B2_D: float | None = None
     M_B3_D: float | None = None
+    alpha: float | None = None         # castors that slip or give (compliant.py): slip angle, rad
+    y_D: float | None = None           # and mount slide, m (0 for a tyre that does not slip, a rigid mount)
+
+    @property
+    def keys(self) -> tuple:
+        """The keys of `as_json`: CASTOR_JSON_KEYS, then COMPLIANT_KEYS on a chair whose castors slip or give."""
+        return CASTOR_JSON_KEYS + (COMPLIANT_KEYS if self.alpha is not None else ())
 
     def as_json(self) -> dict:
-        return {k: getattr(self, k) for k in CASTOR_JSON_KEYS}
+        return {k: getattr(self, k) for k in self.keys}
 
 
 @dataclass(frozen=True)
@@ -84,7 +94,7 @@ class ChairSteadyState:
 
     def __getattr__(self, name):
         castors = self.__dict__.get("castors", ())
-        if name in ("delta", "z_D", "theta_dot", "F_t", "F_l", "F_n") and len(castors) == 1:
+        if name in ("delta", "z_D", "theta_dot", "F_t", "F_l", "F_n", *COMPLIANT_KEYS) and len(castors) == 1:
             return getattr(castors[0], name)
         raise AttributeError(name)
 
@@ -103,7 +113,8 @@ class ChairSteadyState:
         cross_slope)."""
         out = {}
         if len(self.castors) == 1:
-            out |= {k: getattr(self.castors[0], k) for k in ONE_CASTOR_KEYS}
+            c = self.castors[0]
+            out |= {k: getattr(c, k) for k in ONE_CASTOR_KEYS + (COMPLIANT_KEYS if c.alpha is not None else ())}
         out |= {k: getattr(self, k) for k in CHAIR_JSON_KEYS}
         out |= {"pose": dict(self.pose)} if self.pose else {}
         out |= dict(self.floor)

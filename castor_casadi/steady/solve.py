@@ -195,12 +195,16 @@ def solve(chair, kappa: float | None = None, v_wc: float | None = None, branch: 
     kernel that `sweep` uses. ``branch``: see the module docstring. ``swivel``: "multibody" or "eq23" for
     every castor, or {castor: model} (`equations.options`); ``terms``: the result's F_P_terms and
     M_minus_P_terms (the Fig. 9 split, `terms.py`); ``small_angle``: the thesis's small-angle formulas at
-    the solved swivel angles beside it (`compare.small_angle`). Raises SteadyStateError (residual and
-    design) when it is not verified."""
+    the solved swivel angles beside it (`compare.small_angle`). A chair whose castors slip or give (C_alpha,
+    k_lat) gets each castor's slip angle ``alpha`` and mount slide ``y_D`` (`compliant`). Raises
+    SteadyStateError (residual and design) when it is not verified."""
     t = target(chair)
     opts = t.options(swivel, terms or small_angle)
     p, o, no_stable = solve_point(t, opts, kappa, v_wc, branch, tol)
     state = state_of(t, opts, p, o, no_stable)
+    if t.compliant:                              # castors that slip or give: from the rigid castors' state
+        from .compliant import state as compliant_state
+        return compliant_state(t, state)
     if small_angle:
         from .compare import small_angle as compare
         object.__setattr__(state, "small_angle", compare(t, p, state))

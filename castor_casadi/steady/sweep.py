@@ -154,7 +154,9 @@ def sweep(chair, kappa=None, v_wc=None, branch="stable", vary=None, threads=None
     only); with ``small_angle`` the columns of
     `compare.small_angle_columns`. ``swivel`` as in `solve.solve`. Raises SteadyStateError naming the points
     that are not verified and NoStableBranchError (``branch="stable"``) where a castor has no stable root.
-    ``chunk``: points per compiled call (and per progress step)."""
+    ``chunk``: points per compiled call (and per progress step). A chair whose castors slip or give (C_alpha,
+    k_lat; `compliant`): every column the compliant state's, with ``NAME.alpha`` and ``NAME.y_D`` per castor,
+    each point refined from the rigid castors' (about 3 ms of CPU per point)."""
     check_branch(branch)
     t = target(chair, inclined=any(name in FLOOR_KEYS for name in (vary or {})))
     opts = t.options(swivel, terms or small_angle)
@@ -162,6 +164,10 @@ def sweep(chair, kappa=None, v_wc=None, branch="stable", vary=None, threads=None
     O, no_stable = run(t, opts, n, base, varying, branch, threads, progress, tol, chunk)
     row = lambda i: varying.get(i, base[i])                    # noqa: E731
     out = SweepResult(columns(t, opts, O, n, row, no_stable), (t, opts, O, base, varying, no_stable))
+    if t.compliant:                              # castors that slip or give: each point from its rigid state
+        from . import compliant
+        out._states = compliant.sweep_states(t, out, varying)
+        out.update(compliant.columns(t, out._states))
     if small_angle:
         from .compare import small_angle_columns
         out.update(small_angle_columns(t, out, row))
@@ -179,8 +185,13 @@ class SweepResult(dict):
     def target(self):
         return self._context[0]
 
+    #: the points' states where they are not the kernels' outputs (a chair whose castors slip or give)
+    _states = None
+
     def state(self, i: int):
         """Point i as the `solve` result (its warnings included)."""
+        if self._states is not None:
+            return self._states[i]
         t, opts, O, base, varying, no_stable = self._context
         p = base.copy()
         for r, v in varying.items():

@@ -5,6 +5,9 @@ command and study lives here, not in the commands).
 - a `Chair` (and a name or file, through `castor_casadi.chair.load_chair`): its chair model
   (`model.chair_model(chair.structure)`) on the chair's p (``structure.p_layout()``), the thesis chair
   like any other;
+- a Chair whose castors slip or give (a finite C_alpha or k_lat, issue 20): the Target of its rigid castors
+  (``chair.without_compliances()``, whose kernels give each point's start) marked ``compliant``, its source
+  the chair itself; `solve` and `sweep` then refine every point with the compliances (`compliant`);
 - thesis `Parameters`: the thesis binding, the thesis model (`model.model()`) on the legacy 32-entry p
   (`parameters.P_LAYOUT`) that generated/ and the thesis API (`castor_casadi.steady_state`) use.
 
@@ -41,6 +44,8 @@ class Target:
     source: object
     roles: Roles
     load_mode: str = "shares"
+    #: the source chair's castors slip or give: the kernels solve its rigid castors, `compliant` refines
+    compliant: bool = False
 
     @property
     def model(self):
@@ -105,8 +110,12 @@ class Target:
         if terms and self.inclined:
             from .terms import SLOPE_REFUSAL
             raise ValueError(f"chair {self.name}: {SLOPE_REFUSAL}")
-        return options(self.castors, swivel, terms, where=f"steady state of {self.name}",
+        opts = options(self.castors, swivel, terms, where=f"steady state of {self.name}",
                        newton="full" if self.thesis else "reduced")
+        if self.compliant:
+            from .compliant import check_options
+            check_options(self.name, self.load_mode, opts.swivel, terms)
+        return opts
 
 
 _THESIS_ROLES = None
@@ -141,14 +150,11 @@ def _of_parameters(params: Parameters, inclined: bool = False) -> Target:
 
 
 def _of_chair(chair, inclined: bool = False) -> Target:
-    soft = [c.name for c in chair.castors if not c.compliance.rigid]
-    if soft:
-        raise ValueError(f"chair {chair.name}: castor {', '.join(soft)} slips or gives (tyre or mount compliance); "
-                         "the steady state here is the rigid castors' (no-slip rows): solve "
-                         "chair.without_compliances(), or castor_casadi.stability.compliant_steady")
+    rigid = chair.without_compliances()          # the chair itself where no castor slips or gives
     on = True if inclined else None              # a level chair on the inclined floor's model: p has grade 0
-    s = chair.structure_on(on)
-    return Target(s, np.asarray(chair.to_vector(on), float), chair.name, chair, _chair_roles(s), s.load_mode)
+    s = rigid.structure_on(on)
+    return Target(s, np.asarray(rigid.to_vector(on), float), chair.name, chair, _chair_roles(s), s.load_mode,
+                  rigid is not chair)
 
 
 def target(chair, inclined: bool = False) -> Target:

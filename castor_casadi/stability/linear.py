@@ -297,7 +297,8 @@ class _SlipRefinement:
     """The steady motion of a chair whose castors have compliances (issue 20), from the rigid castors'
     (castor_casadi.steady) by Newton's method on the constraint-mode model's own equations: for each compliant
     castor, its delta, z_D, theta_dot and (sprung mount) y_D, (relaxing tyre) J_t_dot such that its
-    contact and rolling rows hold and delta, y_D and J_t_dot do not accelerate (the tyre's force then
+    contact and rolling rows (a tyre that does not slip: its lateral row too) hold and delta (a tyre that
+    slips), y_D and J_t_dot do not accelerate (the tyre's force then
     equals -C_alpha sin(alpha), the mount's spring carries it). The chair's motion is the caregiver's
     (prescribed) one, so the other castors keep their states. F_P and M'_P are the refined state's."""
 
@@ -312,7 +313,10 @@ class _SlipRefinement:
             self.q_unknown += [Lq.index(m.name("delta", c)), Lq.index(m.name("z_D", c))]
             self.qd_unknown += [Lq.index(m.name("theta", c))]
             rows += [Ll.index(m.name("normal", c)), Ll.index(m.name("longitudinal", c))]
-            accel += [Lq.index(m.name("delta", c))]
+            if cm.tyre == "rolling":     # a tyre without slip (on a sprung mount): its Eq. 41 fixes delta
+                rows.append(Ll.index(m.name("tangent", c)))
+            else:                        # a tyre that slips: the swivel does not accelerate
+                accel += [Lq.index(m.name("delta", c))]
             if cm.mount == "sprung":
                 self.q_unknown.append(Lq.index(m.name("y_D", c)))
                 accel.append(Lq.index(m.name("y_D", c)))

@@ -82,7 +82,7 @@ def _outputs(structure) -> ca.Function:
     for i, c in enumerate(m.castors):
         part = m.system[c]
         delta = q[Lq.index(m.name("delta", c))]
-        y_D = m.name("y_D", c)
+        y_D = f"y_D{m.binding.suffix(c)}"
         rows = {"delta": ca.atan2(ca.sin(delta), ca.cos(delta)), "z_D": q[Lq.index(m.name("z_D", c))],
                 "theta_dot": qd[Lq.index(m.name("theta", c))], "F_t": reactions[m.name("F_t", c)],
                 "F_l": m.F_l[i] - lam[m.name("longitudinal", c)], "F_n": -lam[m.name("normal", c)],

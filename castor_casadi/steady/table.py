@@ -15,6 +15,7 @@ from ..layout import STEADY_DERIVED, steady_unit
 from ..mechanics.floor import FLOOR_KEYS
 from ..parameters import unit
 from ..steady_checks import FLAGS
+from .equations import COMPLIANT_KEYS, COMPLIANT_OUT
 from .results import CASTOR_JSON_KEYS, CHAIR_JSON_KEYS, ONE_CASTOR_KEYS
 from .target import Target
 
@@ -31,7 +32,8 @@ def json_points(out, slab: int = 10_000):
     t = out.target
     castors, wheels, n = t.castors, t.wheels, out["F_P"].size
     chair_keys = [k for k in CHAIR_JSON_KEYS if k != "branch"]
-    castor_keys = [k for k in CASTOR_JSON_KEYS if k != "name"]
+    extra = COMPLIANT_KEYS if t.compliant else ()           # castors that slip or give: alpha, y_D
+    castor_keys = [k for k in CASTOR_JSON_KEYS if k != "name"] + list(extra)
     pose = [k for k in ("z_B", "zeta_y", "zeta_x") if k in out]
     floor = [k for k in FLOOR_KEYS if k in out]
     for start in range(0, n, slab):
@@ -40,7 +42,7 @@ def json_points(out, slab: int = 10_000):
         fixed = {w: out[f"{w}.F_n"][start:start + slab].tolist() for w in wheels}
         for j in range(len(part["flags"])):
             lists = [{"name": c} | {k: own[c][k][j] for k in castor_keys} for c in castors]
-            point = {k: lists[0][k] for k in ONE_CASTOR_KEYS} if len(castors) == 1 else {}
+            point = {k: lists[0][k] for k in ONE_CASTOR_KEYS + extra} if len(castors) == 1 else {}
             branches = {c["branch"] for c in lists}
             for k in CHAIR_JSON_KEYS:
                 point[k] = (branches.pop() if len(branches) == 1 else "mixed") if k == "branch" else part[k][j]
@@ -100,6 +102,7 @@ class _Chair:
 
     def __init__(self, t: Target):
         self.t = t
+        self.compliant = COMPLIANT_KEYS if t.compliant else ()      # castors that slip or give: alpha, y_D
 
     def csv(self, out, branch: str, swivel: str) -> tuple:
         names = self.t.castors
@@ -108,34 +111,42 @@ class _Chair:
         data = [out["kappa"]] + [out[k] for k in self.chair_columns] + [out["stable"], out["flags"]]
         for c in names:
             head += [f"{c}.{k} [{steady_unit(k)}]" for k in self.castor_columns]
+            head += [f"{c}.{k} [{COMPLIANT_OUT.unit(k)}]" for k in self.compliant]
             head += [f"{c}.trailing [{STEADY_DERIVED.unit('branch')}]"]
             head += [f"{c}.{k} [{STEADY_DERIVED.unit(k)}]" for k in ("stable", "flags")]
-            data += [out[f"{c}.{k}"] for k in self.castor_columns]
+            data += [out[f"{c}.{k}"] for k in self.castor_columns + self.compliant]
             data += [out[f"{c}.branch"] == "trailing", out[f"{c}.stable"], out[f"{c}.flags"]]
         swivel_text = "" if swivel == "multibody" else f", swivel={swivel}"
         comments = [f"castor_casadi steady, chair {self.t.name} ({', '.join(names)}), branch={branch} (per castor)"
                     f"{swivel_text}", _B_P_TEXT,
                     "eigenvalue = d delta_dot / d delta per castor (negative: stable), chair-level the largest; "
                     + _FLAGS_TEXT]
+        if self.compliant:
+            comments.append("castors that slip or give: alpha = slip angle of the contact point's velocity against "
+                            "l (rad), y_D = the mount's slide along b2 (m); eigenvalue of such a castor: the "
+                            "largest real part of its swivel, tyre and mount eigenvalues (the chair held on its path)")
         comments += [f"{k} = {v!r}" for k, v in self.t.source.values().items()]
         return head, np.column_stack(data), comments
 
     def lines(self, kappa, points):
         names = self.t.castors
         yield f"chair {self.t.name}: castors {', '.join(names)}"
+        extra = self.compliant
         yield (f"{'kappa':>8} {'F_P':>10} {'M_prime_P':>10} {'b_P':>9} {'M_P':>9} stable  "
-               + " ".join(f"{c + '.delta':>10} {c + '.F_t':>10} {'branch':<8}" for c in names) + "  warnings")
+               + " ".join(f"{c + '.delta':>10} {c + '.F_t':>10} " + "".join(f"{c + '.' + k:>12} " for k in extra)
+                          + f"{'branch':<8}" for c in names) + "  warnings")
         for k, p in zip(kappa, points):
             b_P = "inf" if p["b_P"] is None else f"{p['b_P']:9.4f}"
-            castors = " ".join(f"{c['delta']:10.6f} {c['F_t']:10.4f} {c['branch']:<8}" for c in p["castors"])
+            castors = " ".join(f"{c['delta']:10.6f} {c['F_t']:10.4f} " + "".join(f"{c[x]:12.4e} " for x in extra)
+                               + f"{c['branch']:<8}" for c in p["castors"])
             yield (f"{k:8.4f} {p['F_P']:10.4f} {p['M_prime_P']:10.4f} {b_P:>9} {p['M_P']:9.4f} "
                    f"{'yes' if p['stable'] else 'no':<6}  {castors}  {len(p['warnings'])}")
-        yield _UNITS
+        yield _UNITS.replace(" (docs", ", alpha rad, y_D m (docs") if extra else _UNITS
 
 
 def presentation(t: Target):
     """The CSV columns and table of target ``t``: the thesis's for thesis Parameters and thesis-shaped
     chairs (as they were before the thesis chair became a chair like any other), else the chair's."""
-    if t.thesis or not t.source.thesis_shape_problem():
+    if t.thesis or not (t.compliant or t.source.thesis_shape_problem()):
         return _Thesis(t)
     return _Chair(t)

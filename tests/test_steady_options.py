@@ -168,8 +168,10 @@ def test_statics_take_a_chair_by_name_as_well():
                                                                      "barrier", "height_change"}
 
 
-def test_a_chair_whose_castor_slips_is_refused_naming_it():
+def test_a_chair_whose_castor_slips_is_solved_with_its_slip():
+    """(tests/test_steady_compliant.py has the physics.) The slipping castor gets its slip angle, the rigid
+    one alpha = y_D = 0; the rigid chair's result has neither key."""
     chair = with_castor_masses(FOUR).with_(**{"f1.C_alpha": 2e4})
-    with pytest.raises(ValueError, match=r"chair four_wheel: castor f1 slips or gives .*chair.without_compliances\(\)"):
-        steady.solve(chair, 0.3)
-    assert steady.solve(chair.without_compliances(), 0.3).stable
+    s, rigid = steady.solve(chair, 0.3), steady.solve(chair.without_compliances(), 0.3)
+    assert s.castors[0].alpha < 0 and s.castors[1].alpha == 0.0 and s.castors[1].y_D == 0.0
+    assert s.castors[0].delta != rigid.castors[0].delta and "alpha" not in rigid.castors[0].as_json()

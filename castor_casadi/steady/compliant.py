@@ -190,8 +190,8 @@ def columns(t, states: list) -> dict:
     for i, c in enumerate(t.castors):
         for k in ("delta", "z_D", "theta_dot", "F_t", "F_l", "F_n", "z_F", "x_C", "y_C", "eigenvalue",
                   *COMPLIANT_KEYS):
-            out[f"{c}.{k}"] = col(lambda s, k=k: getattr(s.castors[i], k))
+            out[f"{c}.{k}"] = col(lambda s, k=k, i=i: getattr(s.castors[i], k))
         out[f"{c}.stable"] = out[f"{c}.eigenvalue"] < 0
         out[f"{c}.branch"] = np.array([s.castors[i].branch for s in states])
-        out[f"{c}.flags"] = col(lambda s: s.castors[i].flags, np.uint8)
+        out[f"{c}.flags"] = col(lambda s, i=i: s.castors[i].flags, np.uint8)
     return out

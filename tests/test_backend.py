@@ -237,6 +237,7 @@ def test_a_truncated_library_is_rebuilt_in_a_fresh_process(cache_dir):
     assert library.read_bytes() == whole and cache.verified(library)
 
 
+@pytest.mark.heavy
 @pytest.mark.parametrize("damage", ["truncated", "garbage", "other library"])
 def test_damage_with_a_forged_record_does_not_crash(cache_dir, tmp_path, damage):
     """A record that matches damaged bytes (forged: a build never writes one): a truncated ELF file is

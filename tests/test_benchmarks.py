@@ -11,6 +11,9 @@ from pathlib import Path
 
 import pytest
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parents[1]
 RATIOS = ("sweep_over_kernel", "solve_over_kernel", "integrate_over_solve", "cli_help_over_python",
           "chair_over_thesis", "chair_sweep_point_s")

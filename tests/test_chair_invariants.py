@@ -89,6 +89,7 @@ def draws(rng, case):
 
 
 # --- Lagrange = TMT -----------------------------------------------------------------------------------------
+@pytest.mark.heavy
 def test_lagrange_equals_tmt(rng, case, draws):
     """M_bar and f by Lagrange (F.C) from the assembled system equal the model's TMT (F.D) to 1e-9."""
     chair, m = case
@@ -118,6 +119,7 @@ def _power_functions(m):
             ca.Function("power", [m.q, m.qd, m.p, lam], [ca.vertcat(*terms)]), names)
 
 
+@pytest.mark.heavy
 def test_power_balance(rng, case, draws):
     """dE/dt along the motion (q_dd of rhs) equals the power of the non-conservative forces and moments
     plus the constraints' power to 1e-12 (relative to the largest term), at states on the constraints;
@@ -207,6 +209,7 @@ def _check_mirror(m, draws, rng, partners, tol):
         assert relative_error(r_m, (sr * r)[ir]) <= tol
 
 
+@pytest.mark.heavy
 def test_mirror_symmetry(rng, case, draws):
     """The mirrored chair (every component's mount, cant, bank and lateral trail mirrored in place; push
     point, G's b_G, curvature and free moment too) in the mirrored state has the mirrored accelerations,
@@ -215,6 +218,7 @@ def test_mirror_symmetry(rng, case, draws):
     _check_mirror(m, draws, rng, {c.name: c.name for c in chair.components}, 1e-12)
 
 
+@pytest.mark.heavy
 @pytest.mark.parametrize("name", sorted(MIRROR_SYMMETRIC))
 def test_mirror_symmetric_builtins_are_their_own_mirror_image(rng, name):
     """thesis, four_wheel_both (but for its castors' common cant) and spring_castor (but for its canted

@@ -31,6 +31,7 @@ def vm(monkeypatch):
     monkeypatch.setenv("CASTOR_CASADI_BACKEND", "vm")
 
 
+@pytest.mark.heavy
 @pytest.mark.parametrize("name", ["four_wheel", "four_wheel_both"])
 def test_simulation_settles_to_the_chairs_steady_state(vm, name):
     chair = builtin(name).with_(r_turn=2.0)
@@ -76,6 +77,7 @@ def _free_rolling(name):
     return c.with_(f_rf=0.0, f_rr=0.0, F_P=0.0, M_P=0.0, r_turn=3.0, **masses)
 
 
+@pytest.mark.heavy
 @pytest.mark.slow
 @pytest.mark.parametrize("name", SHARES_BUILTINS)
 def test_energy_conserved_in_free_rolling_on_every_builtin_chair(vm, name):
@@ -158,6 +160,7 @@ def _springs_three_wheeler(c=4000.0):
         r_turn=1e9)
 
 
+@pytest.mark.heavy
 def test_springs_mode_simulation_settles_to_the_chair_steady_state_in_a_turn(vm, capsys):
     """Turning with rolling resistance, the chair on springs heaves, pitches and rolls into the steady solver's
     steady state: every wheel's load, the castor's delta and z_D, the pose, F_P and M'_P to 1e-6."""

@@ -7,6 +7,7 @@ import dataclasses
 
 import casadi as ca
 import numpy as np
+import pytest
 
 from castor_casadi.chair import Body, Chair, Spring, builtin
 from castor_casadi.model import chair_model
@@ -116,6 +117,7 @@ def plate_loads(chair) -> np.ndarray:
     return W * S @ np.linalg.solve(A.T @ S, [1.0, chair.body.a_G, chair.body.b_G])
 
 
+@pytest.mark.heavy
 def test_four_wheeled_chair_on_equal_stiff_springs_gives_the_plate_loads():
     """The loads at rest approach the closed-form plate loads like 1/k (the springs' deflection tilts the
     castors' stems and moves the contacts), to 1e-6 relative at k = 1e9 N/m; they sum to m_wc g to 1e-12."""

@@ -93,6 +93,7 @@ def test_equal_springs_four_wheeler_gives_the_closed_form_plate_loads():
         assert [round(loads[n]) for n in ("f1", "f2", "r1", "r2")] == [213, 163, 347, 276]
 
 
+@pytest.mark.heavy
 def test_rest_loads_equal_the_slow_steady_state_without_rolling_resistance(monkeypatch):
     """the steady solver's springs-mode steady state of spring_castor rolling straight at 1 cm/s without
     rolling resistance (nothing then loads the chair but its weight) has the rest loads to within W * tilt,

@@ -300,6 +300,7 @@ def vm_backend(monkeypatch):
     monkeypatch.setenv("CASTOR_CASADI_BACKEND", "vm")
 
 
+@pytest.mark.heavy
 def test_springs_four_wheeler_gives_the_rigid_plate_loads(vm_backend):
     """Upright castors and equal stiff springs: the plate loads to 1e-6 relative; the difference is the
     geometric effect of the springs' deflection and falls like 1/k; total load m_wc g to 1e-12."""

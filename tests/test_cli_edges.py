@@ -236,6 +236,7 @@ INTERRUPTS = [
 ]
 
 
+@pytest.mark.heavy
 @pytest.mark.parametrize("command,phase,reached", INTERRUPTS, ids=[f"{c.split()[0]}@{ph}" for c, ph, _ in INTERRUPTS])
 def test_ctrl_c_exits_130_with_one_line_and_writes_nothing(tmp_path, command, phase, reached):
     if not Path("/proc/self/maps").exists():

@@ -153,6 +153,7 @@ def test_header_layouts_match_python():
 
 
 # --- compiling and running the C ---------------------------------------------------------------------
+@pytest.mark.heavy
 @needs_gcc
 def test_generated_c_compiles_as_strict_c99(tmp_path):
     cmd = [GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-c",
@@ -215,6 +216,7 @@ def parse(stdout: str) -> dict:
     return out
 
 
+@pytest.mark.heavy
 @needs_gcc
 def test_example_runs_clean_under_sanitizers(example_run):
     assert example_run.returncode == 0, example_run.stderr[-3000:]
@@ -230,6 +232,7 @@ def _close(label, got, want, scale=None):
     assert err <= RTOL * scale, f"{label}: max |C - Python| = {err:.3e} (scale {scale:.3g})"
 
 
+@pytest.mark.heavy
 @needs_gcc
 def test_example_numbers_equal_the_python_package(example_run, monkeypatch):
     assert example_run.returncode == 0, example_run.stderr[-2000:]
@@ -429,6 +432,7 @@ def test_project_status_codes_and_python_agreement(api, monkeypatch):
     assert st["project_overflow"][0] == "CASTOR_NOT_CONVERGED" and st["project_overflow"][1] > 1
 
 
+@pytest.mark.heavy
 @needs_make
 def test_makefile_builds_library_and_example(tmp_path, example_run):
     build = tmp_path / "build"

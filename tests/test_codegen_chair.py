@@ -27,6 +27,9 @@ import pytest
 from codegen.generate import functions, generate, text_digest
 from codegen.chair_targets import CodegenError, c_prefix, chair_target
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parents[1]
 GEN = ROOT / "generated"
 GCC = shutil.which("gcc")

@@ -247,6 +247,7 @@ def test_blocks_compose_and_the_solver_is_reused():
 
 
 # --- the CLI main job ----------------------------------------------------------------------------------
+@pytest.mark.heavy
 def test_no_report_is_the_optimum_alone_without_the_front(tmp_path, capsys):
     """--no-report computes no Pareto front unless --pareto-points is given; the optimum is the same bit
     for bit (the front is solved after it)."""
@@ -263,6 +264,7 @@ def test_no_report_is_the_optimum_alone_without_the_front(tmp_path, capsys):
     assert runs[0]["success"] and runs[0]["checks"]["verified"]
 
 
+@pytest.mark.heavy
 def test_cli_main_job_json_fast_path(tmp_path, capsys):
     import json
     from castor_casadi.cli import main
@@ -295,6 +297,7 @@ def test_cli_main_job_json_fast_path(tmp_path, capsys):
     assert any(a["block"] == "wheel clearance" and "physical limit" in a["reason"] for a in data["active"])
 
 
+@pytest.mark.heavy
 def test_cli_main_job_writes_the_design_report(tmp_path, capsys):
     from castor_casadi.cli import main
     out = tmp_path / "opt"
@@ -309,6 +312,7 @@ def test_cli_main_job_writes_the_design_report(tmp_path, capsys):
     assert Parameters.from_toml(out / "optimum.toml") == Parameters.from_toml(out / "design.toml")
 
 
+@pytest.mark.heavy
 def test_cli_unattainable_request_names_the_conflict_and_writes_nothing(tmp_path, capsys):
     from castor_casadi.cli import main
     out = tmp_path / "opt"
@@ -333,6 +337,7 @@ def test_cli_main_job_refuses_straight_line_options(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.heavy
 def test_start_up_barrier_and_designer_limits_in_the_main_job(default):
     """max_barrier at half the default design's start-up barrier (max V - min V over a swivel turn, J):
     respected on a 720-sample check within 1 % (the NLP samples 36 angles) and reported active; the
@@ -355,6 +360,7 @@ def test_start_up_barrier_and_designer_limits_in_the_main_job(default):
                and s["floor"] == "level")
 
 
+@pytest.mark.heavy
 def test_pareto_over_a_design_variable_and_what_the_trail_does():
     """docs/optimiser.md: over L_df the least turning effort hardly changes (0.0983 -> 0.0992; below
     L_df = 0.1129 m the wheel would rise to within 10 mm of D, the front's first point); without L_ex
@@ -498,6 +504,7 @@ def test_todays_problem_stays_nameable_by_options(default, tmp_path):
     assert res.problem["blocks"] == default.problem["blocks"]
 
 
+@pytest.mark.heavy
 def test_no_chair_is_the_thesis_chair(tmp_path, capsys):
     """`optimise` with no --chair is `optimise --chair thesis`: the same code, the same optimum."""
     import json

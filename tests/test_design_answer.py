@@ -16,6 +16,9 @@ from castor_casadi.design.chairs import marked_castors, reference_of
 from castor_casadi.design.main_job import TODAY, design
 from castor_casadi.parameters import ParameterError
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 QUICK = {"flutter": False, "stability_points": 0, "pareto_points": 0}
 
 #: a designer's four-wheeled chair: seat 0.45 m, wheelbase 0.42 m, 0.2 m castors at the front corners (the right

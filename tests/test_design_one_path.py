@@ -113,6 +113,7 @@ def test_the_load_fraction_sets_shares_or_the_centre_of_mass():
     assert moved.castors == springs.castors and moved.body.b_G == springs.body.b_G
 
 
+@pytest.mark.heavy
 def test_four_wheel_main_job_writes_the_report_and_a_chair_file(tmp_path, capsys):
     """`optimise --chair four_wheel --out DIR`: the same report code as the thesis chair's runs for the chair:
     DESIGN.md with its sections and figures (castor views of the modified castor, M_P curves, push lines,

@@ -28,6 +28,9 @@ from castor_casadi.model import model
 from castor_casadi.parameters import Parameters
 from castor_casadi.steady_state import steady_functions
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parents[1]
 GEN = ROOT / "generated"
 CONSUMER = Path(__file__).with_name("c") / "consumer"

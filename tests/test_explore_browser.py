@@ -37,8 +37,10 @@ ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium browser installed (Debian: apt-get install "
-                                                         "chromium); the explorer's page is tested in it")
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = [pytest.mark.heavy,
+              pytest.mark.skipif(CHROMIUM is None, reason="no Chromium browser installed (Debian: apt-get install "
+                                                          "chromium); the explorer's page is tested in it")]
 sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright for Python (pip install '.[test]')")
 pytest.importorskip("panel", reason="the explorer's extra (pip install '.[explore]')")
 

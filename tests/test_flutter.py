@@ -91,6 +91,7 @@ def _compliant(rng, chair, tyre):
     return chair.with_(**v)
 
 
+@pytest.mark.heavy
 @pytest.mark.parametrize("name", ["thesis", "four_wheel"])
 @pytest.mark.parametrize("tyre", ["slipping", "relaxing"])
 @pytest.mark.parametrize("caregiver", ["constraint", "free"])
@@ -257,6 +258,7 @@ def _command(tmp_path, capsys, sets, speed):
     return [complex(*z) for z in d["eigenvalues"][0]], d
 
 
+@pytest.mark.heavy
 def test_stability_command_gives_the_closed_forms(rng, tmp_path, capsys):
     """`stability --caregiver constraint --castor-masses chair --set C_alpha=... --set sigma_r=... --set
     m_w=... --set I_w_d=... --set I_f3=... --set c_delta=... --set f_rf=0 --speeds V:V:1 --json` on the
@@ -328,6 +330,7 @@ def test_simulated_flutter_matches_the_linear_analysis():
     assert abs(d[-40:]).max() > 1.15 * abs(d[:40]).max()      # it grows (e^(2 T Re) = 1.17 a period apart)
 
 
+@pytest.mark.heavy
 def test_documented_flutter_numbers():
     """docs/stability.md's table: Table II's upright castor, the thesis design and the optimiser's design with
     realistic masses and solid tyres, on the test rig over 0.1-3 m/s: flutter onsets 2.470 m/s (45 Hz), none,

@@ -17,8 +17,9 @@ from castor_casadi.implicit import X_NAMES
 from castor_casadi.parameters import Parameters
 
 fmpy = pytest.importorskip("fmpy", reason="FMPy is an optional test dependency (pip install fmpy)")
-pytestmark = pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None,
-                                reason="building the FMU needs a C compiler")
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = [pytest.mark.heavy, pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None,
+                                                    reason="building the FMU needs a C compiler")]
 
 
 @pytest.fixture(scope="module")

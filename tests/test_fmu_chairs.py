@@ -23,8 +23,9 @@ from castor_casadi.chair import builtin, load_chair
 from castor_casadi.implicit import implicit_model
 
 fmpy = pytest.importorskip("fmpy", reason="FMPy is an optional test dependency (pip install fmpy)")
-pytestmark = pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None,
-                                reason="building the FMU needs a C compiler")
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = [pytest.mark.heavy, pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None,
+                                                    reason="building the FMU needs a C compiler")]
 
 CHAIRS = ("four_wheel", "springs3")
 

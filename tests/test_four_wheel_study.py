@@ -24,6 +24,9 @@ from castor_casadi.cli import main as cli_main
 from castor_casadi.steady_state import SteadyStateError
 from castor_casadi.studies import four_wheel as fw
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parents[1]
 
 

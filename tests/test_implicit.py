@@ -72,6 +72,7 @@ def test_constraint_derivatives_are_time_derivatives(rng):
                                          F["nonholonomic_dot"](x, x_dot, p).full().ravel()], rtol=0, atol=1e-12)
 
 
+@pytest.mark.heavy
 @pytest.mark.slow
 def test_optimal_turn_resimulates_to_1e_8():
     """The example's least-effort 90-degree turn: the end conditions hold and the piecewise-constant

@@ -9,7 +9,8 @@ from castor_casadi import backend
 from castor_casadi.design import main_job, nlp_cache
 from castor_casadi.design import problem as problem_mod
 
-pytestmark = pytest.mark.skipif(backend.compiler() is None, reason="needs a C compiler")
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = [pytest.mark.heavy, pytest.mark.skipif(backend.compiler() is None, reason="needs a C compiler")]
 
 #: a small main job (3 collocation curvatures on one floor): its NLP compiles in seconds
 SMALL = dict(surfaces=("hard",), n_band=3, wheel_clearance=None, pareto_points=2, starts=1, stable_from="off",

@@ -437,6 +437,7 @@ def test_cli_failure_writes_nothing_and_keeps_an_old_design(tmp_path, capsys, mo
     assert not (tmp_path / "d.toml").exists()
 
 
+@pytest.mark.heavy
 def test_cli_no_report_is_no_plot(tmp_path, capsys):
     for flag in ("--no-report", "--no-plot"):
         out = tmp_path / flag.strip("-")

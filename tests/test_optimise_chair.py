@@ -158,6 +158,7 @@ def spring_castor():
     return builtin("spring_castor")
 
 
+@pytest.mark.heavy
 def test_spring_castor_preload_sets_the_castor_load(spring_castor):
     """The thesis's recommendation: the modified castor on a spring whose preload sets its load. With f1.dz
     free, M_P = 0 on a hard floor in a straight line at the fixed push point; the castor's load rises by

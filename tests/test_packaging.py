@@ -28,6 +28,9 @@ from packaging.requirements import Requirement
 
 from conftest import GENERATED_CASADI
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parents[1]
 #: What "the package, its docs and README" are: every file of these, read as text.
 SCANNED = ("castor_casadi", "codegen", "docs", "studies", "generated", "examples", "README.md",
@@ -129,8 +132,10 @@ def test_casadi_is_a_range_for_users_and_pinned_in_ci():
     assert casadi.specifier.contains(pinned) and len(casadi.specifier) == 2      # a range, not a pin
     assert not casadi.specifier.contains("3.6.7") and casadi.specifier.contains("3.7.2")
     run = (ROOT / ".ci" / "run").read_text()
-    readme_command = 'pip install ".[test]" && python -m pytest -q'
-    assert readme_command in (ROOT / "README.md").read_text() and readme_command in run
+    readme_command = 'pip install ".[test]" && python -m pytest -q -n auto'
+    readme = (ROOT / "README.md").read_text()
+    assert readme_command in readme and readme_command in run
+    assert 'python -m pytest -q -n auto -m "not heavy"' in readme          # the fast tier, a line of its own
     assert run.index('export PIP_CONSTRAINT="$PWD/.ci/constraints.txt"') < run.index(readme_command)
 
 

@@ -175,6 +175,7 @@ def test_floor_in_files_and_design_files(tmp_path):
 
 
 # --- loads on a slope (springs mode) -------------------------------------------------------------------------
+@pytest.mark.heavy
 @pytest.mark.parametrize("floor", [dict(grade=RAMP), dict(cross_slope=0.02), dict(grade=-RAMP, cross_slope=-0.02)])
 def test_springs_loads_follow_the_slope(floor):
     """spring_castor with G 0.5 m high (no rolling resistance): its straight run's loads equal the plate's

@@ -53,6 +53,7 @@ def test_prescribed_castors_of_four_wheel(kappa):
     assert {m.dominant for m in modes} == {"swivel f1", "swivel f2"}
 
 
+@pytest.mark.heavy
 def test_prescribed_castors_of_spring_castor():
     """Load mode springs, the caregiver's motion prescribed: the chair body bounces on its springs (heave,
     pitch, roll: damped oscillations). the steady solver's per-castor eigenvalue holds the body's pose; here the

@@ -142,6 +142,7 @@ SOFT = ["steady", "--chair", "four_wheel", "--set", "f1.k_lat=5e4", "--set", "f1
         "--set", "f2.C_alpha=2000", "--set", "f2.m_f=0.5", "--set", "f2.m_w=0.3"]
 
 
+@pytest.mark.heavy
 def test_cli_text_json_and_csv_have_alpha_and_y_D(tmp_path):
     chair = builtin("four_wheel").with_(**{"f1.k_lat": 5e4, "f1.m_f": 0.5, "f1.m_w": 0.3, "f2.C_alpha": 2000,
                                            "f2.m_f": 0.5, "f2.m_w": 0.3})

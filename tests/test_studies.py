@@ -23,6 +23,9 @@ from castor_casadi.small_angle import small_angle_steady_state
 from castor_casadi.static import preferred_orientation
 from castor_casadi.steady_state import solve_steady
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = sorted(p.stem for p in (ROOT / "studies").glob("*.py"))
 

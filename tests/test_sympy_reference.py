@@ -14,6 +14,9 @@ from castor_casadi.reference_sympy import _body_angular_velocity, derivation, re
 from castor_casadi.reference_sympy_chair import chair_reference
 from conftest import random_design
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 RTOL = 1e-9
 N_STATES = 12
 

@@ -118,6 +118,7 @@ def test_lagrange_equals_tmt_with_a_torus(rng, caregiver):
             assert np.abs(a - b).max() <= 1e-9 * max(1.0, np.abs(a).max()), name
 
 
+@pytest.mark.heavy
 def test_sympy_reference_with_a_torus(rng):
     from castor_casadi.reference_sympy import reference_functions
     ref, cas = reference_functions("constraint"), model("constraint")

@@ -17,6 +17,9 @@ import pytest
 
 from castor_casadi import interrupts, io, transaction
 
+#: seconds of CPU or more: left out of the fast tier (docs/testing.md)
+pytestmark = pytest.mark.heavy
+
 ROOT = Path(__file__).resolve().parent.parent
 OLD = b"old result\n"
 

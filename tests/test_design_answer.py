@@ -359,6 +359,9 @@ def test_what_the_model_leaves_out_follows_what_the_project_models(monkeypatch):
     monkeypatch.setattr(floors, "TURNS_ON_SLOPES", True, raising=False)
     assert not any("straight line only" in x for x in leaves_out(builtin("thesis")))
     assert not any("shares" in x for x in leaves_out(builtin("spring_castor")))
+    from castor_casadi.design import report_answer                     # DESIGN.md's paragraph: names as written
+    paragraph = report_answer.leaves_out({"leaves_out": lines})[2]
+    assert paragraph[0].isupper() and "Table I" in paragraph and "Leeuwis et al." in paragraph
 
 
 def test_cross_slope_band_in_the_objective():

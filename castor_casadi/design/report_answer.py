@@ -202,4 +202,5 @@ def leaves_out(a: dict) -> list:
     lines = a.get("leaves_out") or []
     if not lines:
         return []
-    return ["## What the model leaves out", "", "; ".join(lines).capitalize() + ".", ""]
+    text = "; ".join(lines)                      # its first letter capitalised, the names as they are
+    return ["## What the model leaves out", "", text[:1].upper() + text[1:] + ".", ""]

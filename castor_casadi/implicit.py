@@ -35,19 +35,19 @@ import casadi as ca
 import numpy as np
 
 from . import parameters
-from .constraints import CONSTRAINT_NAMES
-from .kinematics import Q_NAMES
+from .layout import LAMBDA, Q
 from .model import chair_model, model
 from .parameters import Parameters
 
 #: the thesis chair's vectors (the layouts of `castor_casadi.model.model("free")`)
 U_NAMES = ("F_P", "M_P")
+Q_NAMES = Q.names
 X_NAMES = Q_NAMES + tuple(f"{n}_dot" for n in Q_NAMES)
-Z_NAMES = tuple(f"lambda_{c}" for c in CONSTRAINT_NAMES["free"])
+Z_NAMES = tuple(f"lambda_{c}" for c in LAMBDA["free"].names)
 P_NAMES = tuple(n for n in parameters.P_NAMES if n not in U_NAMES)
 #: the constraints Eqs. 39-42 in the order of lambda: the first is holonomic, the rest nonholonomic
-HOLONOMIC = CONSTRAINT_NAMES["free"][:1]
-NONHOLONOMIC = CONSTRAINT_NAMES["free"][1:]
+HOLONOMIC = LAMBDA["free"].names[:1]
+NONHOLONOMIC = LAMBDA["free"].names[1:]
 F_IMPL_NAMES = (tuple(f"kinematic_{n}" for n in Q_NAMES) + tuple(f"dynamic_{n}" for n in Q_NAMES)
                 + tuple(f"holonomic_ddot_{c}" for c in HOLONOMIC)
                 + tuple(f"nonholonomic_dot_{c}" for c in NONHOLONOMIC))

@@ -214,7 +214,7 @@ STEADY_DERIVED = Layout("steady_derived", [
     _e("eigenvalue", "1/s", "", "", "the same as stability"),
     _e("stable", "-", "", "", "true where eigenvalue < 0"),
     _e("branch", "-", "", "", "trailing or leading"),
-    _e("flags", "-", "", "", "bit mask of castor_casadi.steady_checks.FLAGS"),
+    _e("flags", "-", "", "", "bit mask of castor_casadi.steady.checks.FLAGS"),
 ], "steady-state quantities derived from the outputs (steady --json / --csv)")
 
 SIMULATION = Layout("simulation", [

@@ -35,9 +35,9 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from . import constraints
 from .bindings import ChairBinding, ThesisBinding
-from .kinematics import kinematics_of
+from .mechanics.components import CAREGIVER_MODES, ROLLING_MODES
+from .mechanics.kinematics import kinematics_of
 from .layout import REACTION, Layout
 from .mechanics import system as mechanics
 from .mechanics.parts import renamed
@@ -55,8 +55,8 @@ class ModelOptions:
     method: str = "tmt"             # "tmt" (F.D) or "lagrange" (F.C)
 
     def __post_init__(self):
-        for name, allowed in (("caregiver", constraints.CAREGIVER_MODES),
-                              ("rolling", constraints.ROLLING_MODES), ("method", METHODS)):
+        for name, allowed in (("caregiver", CAREGIVER_MODES),
+                              ("rolling", ROLLING_MODES), ("method", METHODS)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} = {getattr(self, name)!r}; allowed: {', '.join(allowed)}")
 

@@ -68,7 +68,7 @@ def _failure(design, t: float, Y_last, rows, text: str) -> str:
                 "unstable")
     rate = np.max(np.abs(Y_last[rows])) if Y_last.size else float("nan")
     if isinstance(design, Parameters):
-        from .steady_checks import design_changes
+        from .steady.checks import design_changes
         name = f"the thesis chair (design: {design_changes(design)})"
     else:
         name = f"chair {design.name}"
@@ -362,7 +362,7 @@ _SIMULATORS: dict = {}
 
 
 def _simulator(caregiver, rolling, structure=None) -> Simulator:
-    from .backend import backend
+    from .compiled.backend import backend
     key = (caregiver, rolling, structure, backend())
     if key not in _SIMULATORS:
         _SIMULATORS[key] = Simulator(caregiver, rolling, structure=structure)

@@ -19,13 +19,13 @@ d s/d Y = -A^-1 d(A s - b)/d Y at fixed s, with A^-1 applied by a numerical QR i
 rounding) as AD, half the operations and a fifth of the compile time. p (parameters and interval length)
 is declared not differentiable: CVODES needs d ode/d Y only, so the integrator has no parameter
 sensitivities. The symbolic solve is large for a big chair (spring_castor: 67,000 operations); its C
-compiles in parallel segments (castor_casadi.c_rewrite).
+compiles in parallel segments (castor_casadi.compiled.c_rewrite).
 """
 from __future__ import annotations
 
 import casadi as ca
 
-from . import function_cache
+from .compiled import function_cache
 from .layout import Entry, Layout, Q
 
 #: the per-castor entries a result keeps the names of (q, lambda and reactions: ``m.name(kind, castor)``)

@@ -3,10 +3,10 @@ or the same kit for any chair (``generate(out, chair)``, ``codegen --chair``).
 
 What is written is a `codegen.targets.Target`: the name prefix (``castor`` for the thesis model, the
 chair's name for a chair), the exported Functions and the layouts of the model. The generator consumes
-the Functions exactly as the model (`castor_casadi.model` and `castor_casadi.steady_state` for the
+the Functions exactly as the model (`castor_casadi.model` and `castor_casadi.steady.thesis` for the
 thesis, `castor_casadi.chair_model` for a chair) builds them; each is only renamed with the prefix (the C
 symbol is the Function's name, and the internal helpers are prefixed ``<prefix>_model_`` by CasADi after
-the file name). The C is produced by `castor_casadi.backend.c_source`, the same generator and options as
+the file name). The C is produced by `castor_casadi.compiled.backend.c_source`, the same generator and options as
 the package's compiled backend. The embedding API (identity, parameter tables, solvers that return a
 status) is the hand-written C99 of codegen/templates/castor_api.{h,c}.in, filled with the layouts of
 `codegen.layout`; the build files (CMakeLists.txt, the CMake package config, castor_model.pc, Makefile),
@@ -148,7 +148,7 @@ def text_digest(c_text: str, h_text: str) -> str:
 
 def render(target: Target | None = None) -> tuple[str, str]:
     """The texts of <prefix>_model.c and <prefix>_model.h (default: the thesis's castor_model)."""
-    from castor_casadi.backend import c_source
+    from castor_casadi.compiled.backend import c_source
     target = target or targets.thesis()
     funs = functions(target)
     body, casadi_header = c_source(funs, target.basename, header=True)

@@ -123,7 +123,7 @@ def tolerances(steady: bool) -> dict:
     project = inspect.signature(Simulator.project).parameters
     out = {"PROJECT_TOL": repr(project["tol"].default), "PROJECT_MAX_ITER": int(project["max_iter"].default)}
     if steady:
-        from castor_casadi.steady_state import RESIDUAL_TOL
+        from castor_casadi.steady.thesis import RESIDUAL_TOL
         out["STEADY_TOL"] = repr(RESIDUAL_TOL)
     return out
 
@@ -153,7 +153,7 @@ def thesis() -> Target:
                 "P_TABLE": layout.p_table(), "DEPENDENT_CHECKS": dependent_checks(THESIS_PREFIX, [""])}
 
     def steady(name):
-        from castor_casadi.steady_state import steady_functions
+        from castor_casadi.steady.thesis import steady_functions
         return steady_functions()[name]
 
     return Target(

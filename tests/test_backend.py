@@ -1,4 +1,4 @@
-"""The compile cache of `backend.compiled` (`castor_casadi.cache`) never runs a library it cannot trust.
+"""The compile cache of `backend.compiled` (`castor_casadi.compiled.cache`) never runs a library it cannot trust.
 
 - the cache folder and the parents it creates are 0700 whatever the umask; each library has a SHA-256
   record that `sha256sum` format holds and that equals the hash of the library's bytes;
@@ -26,7 +26,7 @@ from pathlib import Path
 import casadi as ca
 import pytest
 
-from castor_casadi import backend, cache
+from castor_casadi.compiled import backend, cache
 
 ROOT = Path(__file__).resolve().parents[1]
 needs_gcc = pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc not found: nothing is compiled")

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from castor_casadi.linearise import crossings
+from castor_casadi.stability.linearise import crossings
 
 DATA = Path(__file__).parent / "data" / "whipple_benchmark.json"
 

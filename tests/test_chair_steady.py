@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from castor_casadi import steady_state
+from castor_casadi.steady import thesis as steady_state
 from castor_casadi.chair import Chair, Share, Spring, builtin
 from castor_casadi.steady import solve, sweep
 from castor_casadi.steady.results import CHAIR_JSON_KEYS
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_checks import FLAGS
-from castor_casadi.steady_state import NoStableBranchError, SteadyStateError
+from castor_casadi.steady.checks import FLAGS
+from castor_casadi.steady.thesis import NoStableBranchError, SteadyStateError
 
 DESIGNS = [dict(phi_x=0.1), dict(phi_x=-0.15, phi_y=0.1, m_f=1.0, m_w=0.8, I_w_s=0.01, I_w_d=0.005),
            dict(phi_x=0.3, sigma=0.2, L_ey=0.01, b_f1=0.02, r_c=0.012), dict(phi_x=0.05, P_f=0.45)]

@@ -6,7 +6,7 @@ import pytest
 
 from castor_casadi.cli import main
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 
 def test_simulate_reaches_steady_state_and_prints_reactions(tmp_path, capsys):

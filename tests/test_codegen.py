@@ -30,12 +30,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from castor_casadi import backend
-from castor_casadi.constraints import CONSTRAINT_NAMES
-from castor_casadi.kinematics import N_Q, Q_NAMES
+from castor_casadi.compiled import backend
+from castor_casadi.layout import LAMBDA, Q
 from castor_casadi.model import model
 from castor_casadi.parameters import P_NAMES, ParameterError, Parameters, unit
-from castor_casadi.steady_state import OUT_NAMES, R_NAMES, W_NAMES, steady_functions
+from castor_casadi.steady.thesis import OUT_NAMES, R_NAMES, W_NAMES, steady_functions
 from codegen.generate import BUILD_FILES, text_digest
 from codegen.layout import designs
 from conftest import exact_casadi, random_design
@@ -142,12 +141,12 @@ def test_all_symbols_are_prefixed():
 
 def test_header_layouts_match_python():
     defines = dict(re.findall(r"^#define (CASTOR_\w+) (\d+)\b", _text("castor_model.h"), re.M))
-    for group, names in (("P", P_NAMES), ("Q", Q_NAMES), ("LAMBDA", CONSTRAINT_NAMES["constraint"]),
+    for group, names in (("P", P_NAMES), ("Q", Q.names), ("LAMBDA", LAMBDA["constraint"].names),
                          ("W", W_NAMES), ("R", R_NAMES), ("OUT", OUT_NAMES)):
         assert int(defines[f"CASTOR_N_{group}"]) == len(names), group
         for i, n in enumerate(names):
             assert int(defines[f"CASTOR_{group}_{re.sub('[^A-Z0-9]+', '_', n.upper())}"]) == i, (group, n)
-    assert int(defines["CASTOR_FREE_N_LAMBDA"]) == len(CONSTRAINT_NAMES["free"])
+    assert int(defines["CASTOR_FREE_N_LAMBDA"]) == len(LAMBDA["free"])
     assert int(defines["CASTOR_P_PHI_X"]) == P_NAMES.index("phi_x")
     assert int(defines["CASTOR_OUT_F_T"]) == OUT_NAMES.index("F_t")
 
@@ -273,7 +272,7 @@ def test_example_numbers_equal_the_python_package(example_run, monkeypatch):
     assert got["project_residual"][0] <= 1e-13 * max(1.0, np.abs(qd0).max())
 
     def deriv(Y):
-        return np.concatenate([Y[N_Q:], m["rhs"](Y[:N_Q], Y[N_Q:], p)[0].full().ravel()])
+        return np.concatenate([Y[len(Q):], m["rhs"](Y[:len(Q)], Y[len(Q):], p)[0].full().ravel()])
 
     Y, h = np.concatenate([q0, qd0]), 1e-3
     for k in range(1, 11):
@@ -283,7 +282,7 @@ def test_example_numbers_equal_the_python_package(example_run, monkeypatch):
         k4 = deriv(Y + h * k3)
         Y = Y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         _close(f"rk4_{k}", got[f"rk4_{k}"], Y)
-    _close("rk4_C", got["rk4_C"], m["C"](Y[:N_Q], Y[N_Q:], p).full(), scale=1.0)
+    _close("rk4_C", got["rk4_C"], m["C"](Y[:len(Q)], Y[len(Q):], p).full(), scale=1.0)
 
 
 @needs_gcc
@@ -421,8 +420,8 @@ def test_project_status_codes_and_python_agreement(api, monkeypatch):
         _close(f"{case} qd", vec[f"{case}_qd"], qd)
         assert st[case][1] == pytest.approx(sim.violation(vec[f"{case}_q"], vec[f"{case}_qd"], p), abs=1e-15)
         assert st[case][1] <= 1e-13 * max(1.0, np.abs(qd).max())
-    q0 = np.zeros(N_Q)
-    q0[Q_NAMES.index("z_D")] = -params.r_w - params.L_df
+    q0 = np.zeros(len(Q))
+    q0[Q.index("z_D")] = -params.r_w - params.L_df
     for case, status in (("project_nan", "CASTOR_NONFINITE_INPUT"), ("project_inf", "CASTOR_NONFINITE_INPUT"),
                          ("project_nan_p", "CASTOR_NONFINITE_INPUT"), ("project_r_w_zero", "CASTOR_INVALID_INPUT"),
                          ("project_null", "CASTOR_INVALID_INPUT")):
@@ -509,9 +508,9 @@ def test_simulator_kernels_compiled_equal_vm(rng, monkeypatch):
             for i, (a, b) in enumerate(zip(fc.call(args), f.call(args))):
                 _assert_same(f"{short} output {i}", a, b)
     m, ext = sim.m, sim.kernels["ode"]
-    Y, p = ca.SX.sym("Y", 2 * N_Q), ca.SX.sym("p", m.p.numel() + 1)
-    qdd, _ = m["rhs"](Y[:N_Q], Y[N_Q:], p[:-1])
-    ode = p[-1] * ca.vertcat(Y[N_Q:], qdd)
+    Y, p = ca.SX.sym("Y", 2 * len(Q)), ca.SX.sym("p", m.p.numel() + 1)
+    qdd, _ = m["rhs"](Y[:len(Q)], Y[len(Q):], p[:-1])
+    ode = p[-1] * ca.vertcat(Y[len(Q):], qdd)
     ref = ca.Function("ref", [Y, p], [ode, ca.jacobian(ode, Y)])
     for _ in range(5):
         y = np.concatenate(_random_inputs(rng, m["C"])[:2])

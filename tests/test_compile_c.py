@@ -1,4 +1,4 @@
-"""Compiling generated C for the compile cache (castor_casadi.compile_c): a huge straight-line function
+"""Compiling generated C for the compile cache (castor_casadi.compiled.compile_c): a huge straight-line function
 compiled in segments computes the same bits as compiled whole; a log (stderr piped) gets a line at the
 start, one every LOG_EVERY seconds and one at the end; Ctrl-C during a compile ends the compilers and the
 command (exit 130, nothing left in the cache). The segment sizes are made small here, so that the
@@ -19,7 +19,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from castor_casadi import backend, c_rewrite
+from castor_casadi.compiled import backend, c_rewrite
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc not found: nothing is compiled")

@@ -21,9 +21,9 @@ from castor_casadi.design.main_job import design as _design
 from castor_casadi.design.request import Request
 from castor_casadi.design.scenarios import Scenario
 from castor_casadi.design.summary import reference_of, turning_effort
-from castor_casadi.optimise import optimise
+from castor_casadi.design.optimise import optimise
 from castor_casadi.parameters import Parameters, ParameterError
-from castor_casadi.steady_state import solve_steady, sweep
+from castor_casadi.steady.thesis import solve_steady, sweep
 
 TABLE_II = Parameters()
 #: the answer's report-only sections these tests do not read (fast)
@@ -397,12 +397,12 @@ def _wheel_gap_numpy(params, deltas):
     import casadi as ca
     from castor_casadi.design.figures import _geometry_function
     from castor_casadi.design.statics import static_function
-    from castor_casadi.kinematics import N_Q, Q_INDEX
+    from castor_casadi.layout import Q
     p = params.to_vector()
     out = []
     for d in deltas:
-        q = np.zeros(N_Q)
-        q[Q_INDEX["delta"]], q[Q_INDEX["z_D"]] = d, float(static_function()(d, p)[0])
+        q = np.zeros(len(Q))
+        q[Q.index("delta")], q[Q.index("z_D")] = d, float(static_function()(d, p)[0])
         r_D, _, r_A, _, _, R_NF, _, _ = (np.asarray(ca.DM(v)) for v in _geometry_function()(q, p))
         up = math.hypot(R_NF[2, 0], R_NF[2, 2])             # z of the in-plane unit vector most upward: -up
         out.append(r_A[2, 0] - (params.r_w - params.r_c) * up - params.r_c - r_D[2, 0])
@@ -466,7 +466,7 @@ MAIN_JOB_EFFORT = {"hard": 0.11230787224111163, "carpet": 0.08185332411999263}
 
 
 def test_the_main_job_on_chair_steadys_equations_is_todays_to_1e8(default):
-    """The one path (chair_steady's residual, the thesis chair as a Chair) gives the thesis wing's main-job
+    """The one path (the steady solver's residual, the thesis chair as a Chair) gives the thesis wing's main-job
     design to 1e-8: phi_x = 0.09917, phi_y = 0.05090, sigma = -0.04462 rad, L_ex = 0.01951, L_ey = 0.05,
     L_df = 0.1129 m, b_P = 0.35 m, turning effort 0.11230787224 / 0.08185332412 (measured: 6e-13)."""
     for name, value in MAIN_JOB_DESIGN.items():

@@ -248,7 +248,7 @@ def test_stable_from_refusals():
 def test_the_adjustment_leaves_the_residual_the_report_states(main_job):
     """The recommended adjustment, set per sample from the sensitivities, leaves on each sample (re-solved
     here independently) at most the report's largest residual; the b_P-only candidate's residual is exact."""
-    from castor_casadi import chair_steady
+    from castor_casadi import steady
     data, out = main_job
     tv = data["tolerance_verdict"]
     adj = tv["adjustment"]
@@ -271,7 +271,7 @@ def test_the_adjustment_leaves_the_residual_the_report_states(main_job):
             else:
                 changes[e] += row["_a"][i, j]
         for sf in ("hard", "carpet"):
-            s = chair_steady.solve(chair.with_(**changes, b_P=b).on(sf), 0.0, branch="trailing")
+            s = steady.solve(chair.with_(**changes, b_P=b).on(sf), 0.0, branch="trailing")
             assert abs(s.M_P) <= adj["residual_max"][sf] + 1e-9
     assert tv["spread_95"]["hard"] == pytest.approx(2.831, abs=5e-3)     # docs/design_report.md
     assert adjustment.verdict(chair, ref, ("f1",), n=200)["candidates"][0]["parameters"] == ["b_P"]
@@ -352,7 +352,7 @@ def test_the_default_main_jobs_report_and_verdict(main_job):
 
 
 def test_what_the_model_leaves_out_follows_what_the_project_models(monkeypatch):
-    from castor_casadi import floors
+    from castor_casadi.steady import floors
     from castor_casadi.design.answer import leaves_out
     lines = leaves_out(builtin("thesis"))
     assert any("straight line only" in x for x in lines) and any("shares" in x for x in lines)

@@ -118,7 +118,7 @@ def test_four_wheel_main_job_writes_the_report_and_a_chair_file(tmp_path, capsys
     """`optimise --chair four_wheel --out DIR`: the same report code as the thesis chair's runs for the chair:
     DESIGN.md with its sections and figures (castor views of the modified castor, M_P curves, push lines,
     Pareto front, potential), the tolerances of f1's geometry, and DIR/optimum.toml a chair file of the design."""
-    from castor_casadi import chair_steady
+    from castor_casadi import steady
     out = tmp_path / "opt"
     assert main(["optimise", "--chair", "four_wheel", "--starts", "1", "--pareto-points", "3", "--out", str(out)]) == 0
     text = capsys.readouterr().out
@@ -136,7 +136,7 @@ def test_four_wheel_main_job_writes_the_report_and_a_chair_file(tmp_path, capsys
     assert chair.name == "four_wheel" and len(chair.castors) == 2
     assert Chair.from_toml(out / "design.toml") == chair
     for surface in ("hard", "carpet"):                 # the verdict's straight line, re-solved from the file
-        assert abs(chair_steady.solve(chair.on(surface), kappa=0.0, branch="trailing").M_P) <= 1e-8
+        assert abs(steady.solve(chair.on(surface), kappa=0.0, branch="trailing").M_P) <= 1e-8
     import dataclasses                                 # f2 unchanged, marked as not designed
     assert not math.isnan(chair.castors[0].phi_x) and chair.castors[0].modify is True
     assert chair.castors[1] == dataclasses.replace(builtin("four_wheel").castors[1], modify=False)

@@ -10,7 +10,7 @@ from castor_casadi.design import figures, report, tolerance
 from castor_casadi.design.summary import (REFERENCE_CHANGES, replace, summary_from_parameters,
                                           turning_effort)
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +104,7 @@ def test_monte_carlo_refuses_bad_input(summary, sens):
 
 def test_sweep_vary_equals_a_list_of_parameters():
     from castor_casadi.parameters import ParameterError
-    from castor_casadi.steady_state import sweep
+    from castor_casadi.steady.thesis import sweep
     p = Parameters.table_ii(phi_x=0.05, L_ey=0.05, b_P=0.5)
     phi_y, b_P = [0.0, 0.01, -0.02], [0.5, 0.6, 0.7]
     fast = sweep(p, kappa=0.3, vary={"phi_y": phi_y, "b_P": b_P})

@@ -23,10 +23,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from castor_casadi.kinematics import N_Q
+from castor_casadi.layout import Q
 from castor_casadi.model import model
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_state import steady_functions
+from castor_casadi.steady.thesis import steady_functions
 
 #: seconds of CPU or more: left out of the fast tier (docs/testing.md)
 pytestmark = pytest.mark.heavy
@@ -91,7 +91,7 @@ def expected() -> dict:
     p = params.to_vector()
     s = steady_functions()
     w = s["steady_solve_behind"](p).full().ravel()
-    q = np.zeros(N_Q)
+    q = np.zeros(len(Q))
     q[4:] = w[:2]
     qd = np.array([params.v_wc, 0, params.v_wc * params.kappa, w[2], 0, 0])
     M, Cq, f, cqq = model("constraint")["eom_set"](q, qd, p)

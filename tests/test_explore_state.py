@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from castor_casadi import chair_steady, stability, static
+from castor_casadi import stability, static, steady
 from castor_casadi.chair import builtin
 from castor_casadi.chair.statics import shares_for_centre
 from castor_casadi.explore import library
@@ -29,7 +29,7 @@ def canted():
 def test_explore_picture_is_the_library(canted):
     e, pic = canted
     for surface in ("hard", "carpet"):
-        want = chair_steady.sweep(e.chair.on(surface), kappa=np.linspace(-1, 1, 81), branch="any")
+        want = steady.sweep(e.chair.on(surface), kappa=np.linspace(-1, 1, 81), branch="any")
         got = pic.moment[surface]["design"]
         for key in ("kappa", "M_P", "F_P", "b_P"):
             assert np.array_equal(got[key], want[key], equal_nan=True), key
@@ -164,7 +164,7 @@ def test_explore_slopes_and_tyres():
     pic = e.picture()
     assert list(pic.moment["hard"]["design"]["kappa"]) == [0.0]
     assert any("only the straight line" in m.text for m in pic.messages)
-    want = chair_steady.solve(e.chair.on("hard"), 0.0)
+    want = steady.solve(e.chair.on("hard"), 0.0)
     assert pic.straight["hard"].F_P == pytest.approx(want.F_P, rel=1e-12)
     e = Explorer(builtin("thesis").with_(**{"f1.phi_x": 0.05, "f1.phi_y": 0.1}))
     e.set_tyres("solid")

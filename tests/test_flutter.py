@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from castor_casadi import chair_steady, stability as st
+from castor_casadi import stability as st, steady
 from castor_casadi.chair import ChairError, builtin, load_chair
 from castor_casadi.mechanics import system as mechanics
 from castor_casadi.model import chair_model
@@ -230,12 +230,12 @@ def test_flutter_speeds_are_the_closed_form_boundaries():
 
 def test_rigid_limit_recovers_todays_swivel_eigenvalue():
     """C_alpha -> inf, sigma_r -> 0: the slow eigenvalue is today's -v/L_ex (upright castor) and the general
-    castor's steady-state swivel eigenvalue (the thesis design with realistic masses, chair_steady), to
+    castor's steady-state swivel eigenvalue (the thesis design with realistic masses, castor_casadi.steady), to
     1e-6; the other eigenvalues run off to -inf."""
     masses = st.castor_masses(0.095, 0.175)
     for design, v in ((dict(), 0.8), (dict(phi_x=0.05, phi_y=0.1), 1.1)):
         rigid = THESIS.with_(**masses, **design)
-        ref = chair_steady.solve(rigid, kappa=0.0, v_wc=v).castors[0].eigenvalue
+        ref = steady.solve(rigid, kappa=0.0, v_wc=v).castors[0].eigenvalue
         if not design:
             assert abs(ref + v / 0.05) <= 1e-9 * v / 0.05
         for tyre in (dict(C_alpha=1e8, sigma_r=0.0), dict(C_alpha=1e8, sigma_r=1e-5)):
@@ -376,7 +376,7 @@ def test_steady_state_with_compliances():
     chair = st.with_realistic_tyres(st.with_castor_masses(builtin("thesis")))
     s = st.compliant_steady(chair, 0.8, 0.0)
     (c,) = s["castors"]
-    rigid = chair_steady.solve(chair.without_compliances(), kappa=0.0, v_wc=0.8)
+    rigid = steady.solve(chair.without_compliances(), kappa=0.0, v_wc=0.8)
     assert abs(c.F_t) <= 1e-9 and abs(c.alpha) <= 1e-12 and abs(c.y_D) <= 1e-12
     assert abs(c.delta - rigid.castors[0].delta) <= 1e-12 and abs(s["F_P"] - rigid.F_P) <= 1e-9
     s = st.compliant_steady(chair, 0.8, 0.5)
@@ -384,6 +384,6 @@ def test_steady_state_with_compliances():
     castor = chair.castors[0]
     assert abs(c.F_t) > 0.1 and c.alpha != 0.0
     assert abs(np.sin(c.alpha) + c.F_t / castor.C_alpha) <= 1e-9 * abs(c.alpha)
-    rigid = chair_steady.solve(chair.without_compliances(), kappa=0.5, v_wc=0.8).castors[0]
+    rigid = steady.solve(chair.without_compliances(), kappa=0.5, v_wc=0.8).castors[0]
     load = c.F_t * np.cos(c.delta) + rigid.F_l * np.sin(c.delta) - (castor.m_f + castor.m_w) * 0.8 ** 2 * 0.5
     assert abs(castor.k_lat * c.y_D - load) <= 1e-2 * abs(load)

@@ -21,7 +21,7 @@ import pytest
 from castor_casadi import steady, studies
 from castor_casadi.chair import builtin
 from castor_casadi.cli import main as cli_main
-from castor_casadi.steady_state import SteadyStateError
+from castor_casadi.steady.thesis import SteadyStateError
 from castor_casadi.studies import four_wheel as fw
 
 #: seconds of CPU or more: left out of the fast tier (docs/testing.md)

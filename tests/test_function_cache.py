@@ -1,4 +1,4 @@
-"""Compiled Functions loaded by model version (castor_casadi.function_cache): a new process finds the
+"""Compiled Functions loaded by model version (castor_casadi.compiled.function_cache): a new process finds the
 steady kernel without building the symbolic model, gets the same numbers, and an index entry that does
 not check out (wrong library, damaged library, other model version) is never loaded."""
 import json
@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from castor_casadi import backend, function_cache
+from castor_casadi.compiled import backend, function_cache
 from castor_casadi.parameters import Parameters
 from castor_casadi.steady.kernels import tag
-from castor_casadi.steady_state import kernel_options, solve_steady
+from castor_casadi.steady.thesis import kernel_options, solve_steady
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the compiled point kernel of the thesis binding (castor_casadi.steady.kernels)
@@ -25,7 +25,7 @@ PROBE = """
 import json
 from castor_casadi import model
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 s = solve_steady(Parameters.table_ii(phi_x=0.1), 0.5)
 print(json.dumps({"built": model.model.cache_info().currsize, "delta": s.delta, "F_P": s.F_P}))
 """
@@ -101,7 +101,7 @@ def test_model_version_follows_every_source_file(tmp_path, monkeypatch):
     function_cache.model_version.cache_clear()
     try:
         before = function_cache.model_version()
-        (copy / "dynamics.py").write_text((copy / "dynamics.py").read_text() + "\n# changed\n")
+        (copy / "model.py").write_text((copy / "model.py").read_text() + "\n# changed\n")
         function_cache.model_version.cache_clear()
         assert function_cache.model_version() != before
     finally:

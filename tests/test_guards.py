@@ -12,11 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from castor_casadi import steady_state
+from castor_casadi.steady import thesis as steady_state
 from castor_casadi.output import NonFiniteResultError, write_csv
 from castor_casadi.parameters import Parameters
 from castor_casadi.simulation import Simulator
-from castor_casadi.steady_state import SteadyStateError, solve_steady, sweep
+from castor_casadi.steady.thesis import SteadyStateError, solve_steady, sweep
 
 
 # --- (a) constraint projection --------------------------------------------------------------------------

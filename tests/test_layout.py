@@ -9,12 +9,10 @@ import pytest
 
 from castor_casadi import layout
 from castor_casadi.cli import main
-from castor_casadi.constraints import CONSTRAINT_NAMES
-from castor_casadi.kinematics import Q_NAMES, Q_UNITS
 from castor_casadi.layout import LAMBDA, OUT, QD, REACTION, R, W, Entry, Layout, Q
 from castor_casadi.parameters import P_LAYOUT, P_NAMES, Parameters, unit
 from castor_casadi.simulation import SimulationResult
-from castor_casadi.steady_state import OUT_NAMES, R_NAMES, W_NAMES, steady_functions
+from castor_casadi.steady.thesis import OUT_NAMES, R_NAMES, W_NAMES, steady_functions
 
 ROOT = Path(__file__).resolve().parents[1]
 MARK = "unit-from-the-registry"
@@ -39,11 +37,10 @@ def test_layout_api():
 
 
 def test_the_name_tuples_are_the_layouts():
-    assert P_NAMES == P_LAYOUT.names and Q_NAMES == Q.names and W_NAMES == W.names and R_NAMES == R.names
+    assert P_NAMES == P_LAYOUT.names and W_NAMES == W.names and R_NAMES == R.names
     assert OUT_NAMES == OUT.names
-    assert CONSTRAINT_NAMES == {"constraint": LAMBDA["constraint"].names, "free": LAMBDA["free"].names}
     assert LAMBDA["free"].names == LAMBDA["constraint"].names[:4]
-    assert Q_UNITS == Q.units() and [QD.unit(n + "_dot") for n in Q_NAMES] == [u + "/s" for u in Q_UNITS.values()]
+    assert [QD.unit(n + "_dot") for n in Q.names] == [u + "/s" for u in Q.units().values()]
     assert W.names[3:] == tuple("lambda_" + n for n in LAMBDA["constraint"].names)
     # p comes from the field metadata: every field but r_turn (which enters as kappa) with its unit
     meta = {f.name: f.metadata for f in dataclasses.fields(Parameters)}

@@ -1,14 +1,14 @@
-"""castor_casadi.linearise on the thesis chair (a system other than the bicycle, tests/test_bicycle.py): the
+"""castor_casadi.stability.linearise on the thesis chair (a system other than the bicycle, tests/test_bicycle.py): the
 constrained castor's linearisation reproduces the steady-state module's swivel eigenvalue; operating
 points off the constraints or not steady and bad state choices are refused; the crossing root solve."""
 import numpy as np
 import pytest
 
 from castor_casadi.layout import Q, QD
-from castor_casadi.linearise import ConstrainedEquations, Linearisation, LinearisationError, crossings
+from castor_casadi.stability.linearise import ConstrainedEquations, Linearisation, LinearisationError, crossings
 from castor_casadi.model import model
 from castor_casadi.parameters import P_LAYOUT, Parameters
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 DESIGNS = [{}, dict(phi_x=0.1, phi_y=0.05), dict(phi_x=-0.12, sigma=0.08, L_ey=0.01, m_f=0.4, m_w=0.6,
                                                  I_w_s=0.003, I_w_d=0.0015, I_f1=1e-3, I_f2=2e-3, I_f3=1e-3)]

@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from castor_casadi import backend
+from castor_casadi.compiled import backend
 from castor_casadi.design import main_job, nlp_cache
 from castor_casadi.design import problem as problem_mod
 

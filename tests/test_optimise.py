@@ -1,4 +1,4 @@
-"""The design optimiser (castor_casadi.optimise): the thesis's special case, the one-push-location
+"""The design optimiser (castor_casadi.design.optimise): the thesis's special case, the one-push-location
 question, agreement with the independent root solve, clear refusals, multi-start reporting, designer
 constraints and the CLI. Numbers are documented in docs/optimiser.md."""
 import copy
@@ -15,10 +15,10 @@ import castor_casadi.design.free as free_mod
 import castor_casadi.design.problem as problem_mod
 import castor_casadi.design.verify as verify_mod
 from castor_casadi.cli import main
-from castor_casadi.optimise import (CONSTRAINT_TOL, OptimisationFailed, Scenario, normal_trail, optimise,
-                                    static_profile, swivel_grid)
+from castor_casadi.design.optimise import (CONSTRAINT_TOL, OptimisationFailed, Scenario, normal_trail, optimise,
+                                           static_profile, swivel_grid)
 from castor_casadi.parameters import Parameters, ParameterError
-from castor_casadi.steady_state import SteadyStateError, solve_steady
+from castor_casadi.steady.thesis import SteadyStateError, solve_steady
 
 TABLE_II = Parameters()
 
@@ -255,7 +255,7 @@ def test_cli_json_and_design_file(tmp_path, capsys):
     assert (out / "optimise.png").stat().st_size > 10000
     design = Parameters.from_toml(out / "optimum.toml")
     assert design == Parameters.from_toml(tmp_path / "d.toml")
-    assert re.search(r"# verified: constraint violation \S+ <= 1e-09; chair_steady.solve re-evaluation agrees to "
+    assert re.search(r"# verified: constraint violation \S+ <= 1e-09; steady.solve re-evaluation agrees to "
                      r"\S+ N m in M_P", (out / "optimum.toml").read_text())
     assert design.phi_x == pytest.approx(data["phi_x"], abs=1e-15) and design.b_P == data["b_P"]
     assert main(["params", "--config", str(out / "optimum.toml")]) == 0
@@ -357,7 +357,7 @@ def _without_the_refusal(monkeypatch):
 
 def test_the_re_evaluation_alone_catches_a_degenerate_design(monkeypatch):
     """The L_ex = 0 request of the issue with its up-front refusal switched off: no false success. On main's
-    thesis wing IPOPT succeeded from the raw root vector and only the re-evaluation caught it; chair_steady's
+    thesis wing IPOPT succeeded from the raw root vector and only the re-evaluation caught it; the steady solver's
     solve refuses the degenerate steady state (non-finite, no trailing branch) already at the starts, so no
     start is made and the request fails, saying why."""
     _without_the_refusal(monkeypatch)
@@ -386,7 +386,7 @@ def test_a_disagreeing_re_evaluation_is_a_failure(monkeypatch):
     _perturbed_solve_steady(monkeypatch, 2e-6)
     res = optimise(starts=1)
     assert not res.success and not res.starts[0].verified
-    assert re.search(r"re-evaluation by chair_steady.solve disagrees: M_P\[(hard|carpet), kappa=0\] = \S+ there, "
+    assert re.search(r"re-evaluation by steady.solve disagrees: M_P\[(hard|carpet), kappa=0\] = \S+ there, "
                      r"\S+ in the NLP \(difference 2\.00e-06 > 1e-06 \+ 1e-08 \|value\|\)", res.message)
     with pytest.raises(OptimisationFailed, match="disagrees"):
         res.raise_if_failed()
@@ -398,7 +398,7 @@ def test_a_raising_re_evaluation_is_a_failure(monkeypatch):
     monkeypatch.setattr(verify_mod, "reevaluate", fail)
     res = optimise(starts=1)
     assert not res.success and res.verification_error is None
-    assert "the re-evaluation by chair_steady.solve failed (hard, kappa=0): steady state did not converge: " \
+    assert "the re-evaluation by steady.solve failed (hard, kappa=0): steady state did not converge: " \
            "residual 3.0e-02" in res.message
 
 

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from castor_casadi import chair_steady
+from castor_casadi import steady
 from castor_casadi.chair import Chair, ChairError, builtin
 from castor_casadi.cli import main
 from castor_casadi.design import free as chair_free
@@ -47,11 +47,11 @@ def test_four_wheel_cant_zeroes_the_free_moment(straight, four_wheel):
     assert list(res.design) == ["f1.phi_x"]
     assert abs(res.scenarios[0].M_P) <= 1e-9
     # the thesis's recommended cant (0.05 rad) leaves a free moment; the optimum's cant differs from it
-    before = chair_steady.solve(four_wheel.on("hard"), kappa=0.0, branch="trailing")
+    before = steady.solve(four_wheel.on("hard"), kappa=0.0, branch="trailing")
     assert abs(before.M_P - (-0.433)) < 5e-4                     # docs/optimiser.md, "On any chair"
     assert abs(res.design["f1.phi_x"] - 0.04338) < 5e-6
     # independent: the steady state of the optimum chair, solved again from scratch
-    again = chair_steady.solve(res.chair.on("hard"), kappa=0.0, branch="trailing")
+    again = steady.solve(res.chair.on("hard"), kappa=0.0, branch="trailing")
     assert abs(again.M_P) <= 1e-9
     assert all(c.branch == "trailing" for c in again.castors)
     for c, nlp in zip(again.castors, res.scenarios[0].castors):
@@ -108,7 +108,7 @@ def test_any_castor_and_the_push_point(four_wheel):
     assert res.chair.castors[0] == four_wheel.castors[0]                  # f1 untouched
     push = optimise_chair(four_wheel, free=["b_P"], surfaces=["hard"], curvatures=[0.0], starts=1)
     assert push.success, push.message
-    eq22 = chair_steady.solve(four_wheel.on("hard"), kappa=0.0, branch="trailing").b_P
+    eq22 = steady.solve(four_wheel.on("hard"), kappa=0.0, branch="trailing").b_P
     assert abs(push.b_P - eq22) <= 1e-9 and push.chair.body.b_P == push.b_P
     both = design(four_wheel, **(CHAIR_PROBLEM | dict(free=["f2.phi_x", "b_P"], surfaces=["hard", "carpet"],
                                                       curvatures=[0.0], starts=1, zero_straight=True)))
@@ -131,7 +131,7 @@ def test_cli_writes_chair_file_and_json(tmp_path, capsys):
     assert (out / "optimise.png").stat().st_size > 10000          # the same figure as the thesis chair's
     back = Chair.from_toml(out / "optimum.toml")
     assert back.castors[0].phi_x == d["design"]["f1.phi_x"]
-    assert abs(chair_steady.solve(back.on("hard"), kappa=0.0, branch="trailing").M_P) <= 1e-9
+    assert abs(steady.solve(back.on("hard"), kappa=0.0, branch="trailing").M_P) <= 1e-9
 
 
 @pytest.mark.parametrize("argv, words", [
@@ -170,8 +170,8 @@ def test_spring_castor_preload_sets_the_castor_load(spring_castor):
     s = res.scenarios[0].as_json()
     assert abs(s["M_P"]) <= 1e-9 and abs(s["M_P_check"]) <= 1e-9
     assert abs(res.design["f1.dz"] - 0.05196) < 5e-5                  # docs/optimiser.md
-    before = chair_steady.solve(spring_castor.on("hard"), kappa=0.0, branch="trailing")
-    again = chair_steady.solve(res.chair.on("hard"), kappa=0.0, branch="trailing")      # independent
+    before = steady.solve(spring_castor.on("hard"), kappa=0.0, branch="trailing")
+    again = steady.solve(res.chair.on("hard"), kappa=0.0, branch="trailing")      # independent
     assert abs(again.M_P) <= 1e-9
     k = spring_castor.castors[0].support.k
     load = lambda st: {w["name"]: w["F_n"] for w in st.wheels}               # noqa: E731
@@ -247,7 +247,7 @@ def test_non_convergence_reports_residual_and_writes_nothing(tmp_path, capsys):
 
 
 def test_verification_rejects_a_wrong_state(straight, four_wheel):
-    """The check compares with chair_steady.solve: a state moved off the root fails it, naming the output."""
+    """The check compares with steady.solve: a state moved off the root fails it, naming the output."""
     from castor_casadi.design import problem, verify
     from castor_casadi.design.blocks.free_moment import FreeMoment
     from castor_casadi.design.blocks.geometry import Geometry
@@ -273,7 +273,7 @@ def test_verification_rejects_a_wrong_state(straight, four_wheel):
     x[prob.xslice["w"].start] += 1e-3                     # f1's delta, 1 mrad off its root
     g = np.asarray(__import__("casadi").Function("g", [prob.x, prob.p], [prob.g])(x, num.p)).ravel()
     bad = verify.check(prob, num, req, x, g, names, True)
-    assert not bad.ok and "f1.delta" in bad.reason and "chair_steady.solve disagrees" in bad.reason
+    assert not bad.ok and "f1.delta" in bad.reason and "steady.solve disagrees" in bad.reason
     assert "constraint violation" in bad.reason
 
 
@@ -299,12 +299,12 @@ def test_api_refusals(four_wheel):
 
 
 def test_the_one_path_on_the_thesis_chair_agrees_with_the_thesis_solver():
-    """The thesis chair through the one optimiser (chair_steady's residual): every scenario's M_P and F_t at the
+    """The thesis chair through the one optimiser (the steady solver's residual): every scenario's M_P and F_t at the
     optimum agree with the thesis wing's own solver (steady_state.solve_steady, an independent implementation
     of the same equations) to 1e-8."""
-    from castor_casadi.optimise import optimise
+    from castor_casadi.design.optimise import optimise
     from castor_casadi.parameters import Parameters
-    from castor_casadi.steady_state import solve_steady
+    from castor_casadi.steady.thesis import solve_steady
     res = optimise(Parameters(), free=("phi_x",), curvatures=(0.0, 0.4), regularisation=0.0, starts=1)
     assert res.success, res.message
     for s in res.scenarios:

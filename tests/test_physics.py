@@ -13,22 +13,23 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from castor_casadi.kinematics import N_Q, Q_INDEX, castor_kinematics
+from castor_casadi.layout import Q
+from castor_casadi.mechanics.kinematics import castor_kinematics
 from castor_casadi.parameters import P_NAMES, Parameters
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 TOL = 1e-12
 
 
 @pytest.fixture(scope="module")
 def identities():
-    q, qd, p, F = ca.SX.sym("q", N_Q), ca.SX.sym("qd", N_Q), ca.SX.sym("p", len(P_NAMES)), ca.SX.sym("F", 3)
+    q, qd, p, F = ca.SX.sym("q", len(Q)), ca.SX.sym("qd", len(Q)), ca.SX.sym("p", len(P_NAMES)), ca.SX.sym("F", 3)
     P = {n: p[i] for i, n in enumerate(P_NAMES)}
     k = castor_kinematics(q, qd, P)
     rho = -P["r_w"] * ca.dot(k.t, k.d3) / ca.dot(k.t, k.s)
-    d_delta = ca.jacobian(k.r_C, q[Q_INDEX["delta"]])
+    d_delta = ca.jacobian(k.r_C, q[Q.index("delta")])
     r_C_dot, v = k.velocity(k.r_C), k.v_contact_material
-    theta_dot, delta_dot = qd[Q_INDEX["theta"]], qd[Q_INDEX["delta"]]
+    theta_dot, delta_dot = qd[Q.index("theta")], qd[Q.index("delta")]
     F_l, F_t, F_n = F[0], F[1], F[2]
     eq23 = ca.dot(ca.cross(k.r_C - k.r_D, F_l * k.l + F_t * k.t + F_n * k.n), k.d3)
     return ca.Function("identities", [q, qd, p, F], [
@@ -42,13 +43,13 @@ def test_contact_point_slides_along_the_rim_and_eq40_misses_it(identities, rng):
     for _ in range(20):
         P = Parameters.table_ii(phi_x=rng.uniform(-0.3, 0.3), phi_y=rng.uniform(-0.3, 0.3),
                                 sigma=rng.uniform(-0.3, 0.3), L_ey=rng.uniform(-0.02, 0.02))
-        q, qd = rng.normal(size=N_Q), rng.normal(size=N_Q)
+        q, qd = rng.normal(size=len(Q)), rng.normal(size=len(Q))
         slide, v, lateral, rho, _ = identities(q, qd, P.to_vector(), np.zeros(3))
         assert np.abs(slide.full()).max() <= TOL and np.abs(v.full()).max() <= TOL
         assert abs(float(lateral)) <= TOL
         assert abs(float(rho)) > 1e-4                 # a tilted axis: the term is really there
     P = Parameters.table_ii()                          # vertical swivel axis: no sliding
-    assert abs(float(identities(rng.normal(size=N_Q), rng.normal(size=N_Q), P.to_vector(), np.zeros(3))[3])) \
+    assert abs(float(identities(rng.normal(size=len(Q)), rng.normal(size=len(Q)), P.to_vector(), np.zeros(3))[3])) \
         <= TOL
 
 
@@ -58,9 +59,9 @@ def test_multibody_swivel_moment_is_eq23_plus_F_l_rho(identities, surface, dF_t,
     states = {sw: solve_steady(P, 0.0, swivel=sw) for sw in ("multibody", "eq23")}
     moments = {}
     for sw, s in states.items():
-        q = np.zeros(N_Q)
-        q[Q_INDEX["delta"]], q[Q_INDEX["z_D"]] = s.delta, s.z_D
-        out = identities(q, np.zeros(N_Q), P.to_vector(), [s.F_l, s.F_t, s.F_n])
+        q = np.zeros(len(Q))
+        q[Q.index("delta")], q[Q.index("z_D")] = s.delta, s.z_D
+        out = identities(q, np.zeros(len(Q)), P.to_vector(), [s.F_l, s.F_t, s.F_n])
         moments[sw] = (float(out[4]), s.F_l * float(out[3]), float(out[3]))
     assert abs(moments["eq23"][0]) <= TOL
     assert moments["multibody"][0] == pytest.approx(-moments["multibody"][1], abs=TOL)

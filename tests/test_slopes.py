@@ -9,7 +9,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from castor_casadi import chair_steady, floors
+from castor_casadi import steady
+from castor_casadi.steady import floors
 from castor_casadi.chair import Body, Castor, Chair, ChairError, FixedWheel, Share, builtin, load_chair
 from castor_casadi.cli import main
 from castor_casadi.mechanics import system as mechanics
@@ -90,7 +91,7 @@ def test_ramp_push_force_with_castor_masses_and_cross_slope():
     + f_rf (P_f m_wc + m_c) g u_3 + f_rr (1 - P_f) m_wc g u_3 (u_3 = sqrt(1 - sin^2 grade - sin^2 cross)),
     to 1e-9: the push carries every weight's downhill component and the rolling resistance of the loads."""
     chair = THESIS.with_(m_f=0.5, m_w=0.3, I_w_s=1e-3, I_w_d=5e-4, grade=-0.05, cross_slope=0.03)
-    s = chair_steady.solve(chair, kappa=0.0)
+    s = steady.solve(chair, kappa=0.0)
     m_wc, m_c, g = chair.body.m_wc, 0.8, 9.81
     u = _u(-0.05, 0.03)
     closed = -(m_wc + m_c) * g * u[0] + 0.02 * (m_wc / 3 + m_c) * g * u[2] + 0.005 * (2 / 3) * m_wc * g * u[2]
@@ -148,10 +149,10 @@ def test_a_turn_on_a_slope_is_refused(capsys):
     """A steady turn on a slope is not a steady state: refused in one line with the reason (library and
     command line, exit 2); a straight run through the level floor and a turn on the level are not."""
     with pytest.raises(ParameterError, match="a steady turn on a slope is not a steady state"):
-        chair_steady.solve(THESIS.with_(cross_slope=0.02), kappa=0.5)
+        steady.solve(THESIS.with_(cross_slope=0.02), kappa=0.5)
     with pytest.raises(ParameterError, match=r"point 1 of 2\): a steady turn"):
-        chair_steady.sweep(THESIS, kappa=0.5, vary={"grade": [0.0, 0.05]})
-    out = chair_steady.sweep(THESIS, kappa=0.0, vary={"grade": [0.0, 0.05]})
+        steady.sweep(THESIS, kappa=0.5, vary={"grade": [0.0, 0.05]})
+    out = steady.sweep(THESIS, kappa=0.0, vary={"grade": [0.0, 0.05]})
     assert out["F_P"][0] == pytest.approx(10.0, abs=1e-12) and list(out["grade"]) == [0.0, 0.05]
     assert main(["steady", "--set", "grade=0.05", "--curvature", "0.5"]) == 2
     err = capsys.readouterr().err.strip()
@@ -185,7 +186,7 @@ def test_springs_loads_follow_the_slope(floor):
     (exactly, through the chair's pitch)."""
     chair = builtin("spring_castor").with_(h_G=0.5, f_rf=0.0, f_rr=0.0, **floor)
     level = builtin("spring_castor").with_(h_G=0.5, f_rf=0.0, f_rr=0.0)
-    s = chair_steady.solve(chair, kappa=0.0)
+    s = steady.solve(chair, kappa=0.0)
     loads, plate, flat = {w["name"]: w["F_n"] for w in s.wheels}, chair.rest_loads(), level.rest_loads()
     tilt = abs(s.pose["zeta_y"]) + abs(s.pose["zeta_x"])
     assert max(abs(loads[n] - plate[n]) for n in loads) <= W * tilt
@@ -311,7 +312,7 @@ def test_simulation_settles_to_the_ramp_steady_state(tmp_path):
     from castor_casadi.simulation import simulate
     chair = THESIS.with_(grade=RAMP, phi_x=0.1)
     res = simulate(chair, t_end=2.0, dt_out=0.05)
-    s = chair_steady.solve(chair, kappa=0.0)
+    s = steady.solve(chair, kappa=0.0)
     assert res.final["reached_steady"]
     assert res.final["F_P"] == pytest.approx(s.F_P, rel=1e-3)
     assert res.final["M_prime_P"] == pytest.approx(s.M_prime_P, rel=1e-3)

@@ -1,7 +1,7 @@
 """The small-angle steady-state formulas (Section III, Appendices B-D) against the exact kinematics.
 
 (a) sympy: the printed formulas against the true first-order expansion (errata 20, 22, 24 of docs/errata.md);
-(b) numbers: the exact kinematics (castor_casadi.kinematics) against the formulas, error O(angle^2);
+(b) numbers: the exact kinematics (castor_casadi.mechanics.kinematics) against the formulas, error O(angle^2);
 (c) the special cases of Section III-D and Appendix B-C; (d) Appendix D and Eq. 11.
 """
 import casadi as ca
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from castor_casadi import small_angle as sa
-from castor_casadi.kinematics import castor_kinematics
+from castor_casadi.steady import small_angle as sa
+from castor_casadi.mechanics.kinematics import castor_kinematics
 from castor_casadi.parameters import P_NAMES, Parameters
 
 DELTAS = np.array([-2.5, -1.0, -0.3, 0.2, 0.8, 2.8])   # away from a_f1 cos(delta) = L_ex (kappa = inf)

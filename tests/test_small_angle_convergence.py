@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from castor_casadi.parameters import Parameters
-from castor_casadi.small_angle import small_angle_steady_state
-from castor_casadi.steady_state import sweep
+from castor_casadi.steady.small_angle import small_angle_steady_state
+from castor_casadi.steady.thesis import sweep
 
 KAPPA = np.linspace(-1, 1, 9)
 SCALES = (1, 0.5, 0.25, 0.125, 0.0625)

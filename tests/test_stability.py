@@ -11,7 +11,7 @@ from castor_casadi import stability as st, steady
 from castor_casadi.chair import builtin
 from castor_casadi.layout import Q
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 THESIS_DESIGN = dict(phi_x=0.05, phi_y=0.1)                     # design.summary.THESIS_CHANGES
 

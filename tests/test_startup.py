@@ -2,7 +2,7 @@
 a warm `simulate` builds no symbolic model (issue 23).
 
 With a warm cache a steady point loads its compiled kernel by model version
-(castor_casadi.function_cache) and needs neither the symbolic model nor plotting, the optimiser, the
+(castor_casadi.compiled.function_cache) and needs neither the symbolic model nor plotting, the optimiser, the
 studies, the file writers or the compiler driver. Each of these costs milliseconds of start-up in every
 process; the test runs the command in a fresh interpreter and lists what it imported (sys.modules), so a
 top-level import that drags one of them in fails here.
@@ -18,14 +18,13 @@ from pathlib import Path
 
 import pytest
 
-from castor_casadi import backend
+from castor_casadi.compiled import backend
 
 ROOT = Path(__file__).resolve().parents[1]
 
 #: modules a single steady point (JSON or table) must not import
 NOT_FOR_A_POINT = ("matplotlib", "sympy", "scipy", "tqdm", "subprocess", "castor_casadi.model",
-                   "castor_casadi.kinematics", "castor_casadi.dynamics", "castor_casadi.constraints",
-                   "castor_casadi.optimise", "castor_casadi.design", "castor_casadi.studies",
+                   "castor_casadi.mechanics.kinematics", "castor_casadi.design", "castor_casadi.studies",
                    "castor_casadi.simulation", "castor_casadi.static", "castor_casadi.output",
                    "castor_casadi.io", "castor_casadi.progress", "castor_casadi.commands.optimise",
                    "castor_casadi.commands.simulate", "castor_casadi.explore", "panel", "bokeh", "tornado")
@@ -78,7 +77,8 @@ def test_a_steady_point_imports_only_what_it_uses(args):
 def test_a_sweep_loads_its_chunk_kernel_by_model_version():
     probe = _imported("steady", "--curvature", "-1:1:130", "--json")     # two chunks and a partial one
     assert probe["status"] == 0 and len(probe["out"].splitlines()) == 130
-    assert "castor_casadi.model" not in probe["modules"] and "castor_casadi.kinematics" not in probe["modules"]
+    assert "castor_casadi.model" not in probe["modules"]
+    assert "castor_casadi.mechanics.kinematics" not in probe["modules"]
 
 
 @pytest.mark.skipif(backend.backend() == "vm" or backend.compiler() is None,

@@ -8,9 +8,9 @@ import pytest
 
 from castor_casadi.cli import main
 from castor_casadi.parameters import Parameters
-from castor_casadi.steady_checks import CHECK_NAMES, FLAGS
-from castor_casadi.steady_state import (OUT_NAMES, NoStableBranchError, SteadyState, SteadyStateError,
-                                        point_warnings, solve_steady, sweep)
+from castor_casadi.steady.checks import CHECK_NAMES, FLAGS
+from castor_casadi.steady.thesis import (OUT_NAMES, NoStableBranchError, SteadyState, SteadyStateError, point_warnings,
+                                         solve_steady, sweep)
 
 #: the outputs that are SteadyState fields too
 COMMON = [n for n in OUT_NAMES + CHECK_NAMES if n in SteadyState.__dataclass_fields__]

@@ -10,9 +10,9 @@ import pytest
 from castor_casadi import steady
 from castor_casadi.chair import Chair, builtin
 from castor_casadi.parameters import Parameters
-from castor_casadi.small_angle import small_angle_steady_state
+from castor_casadi.steady.small_angle import small_angle_steady_state
 from castor_casadi.stability import with_castor_masses
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 FOUR = builtin("four_wheel")          # f1: cant 0.05 rad, rake 0.1 rad; f2: an upright castor
 

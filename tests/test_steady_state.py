@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from castor_casadi.parameters import ParameterError, Parameters
 from castor_casadi.simulation import simulate
-from castor_casadi.steady_state import NoStableBranchError, SteadyStateError, solve_steady, sweep
+from castor_casadi.steady.thesis import NoStableBranchError, SteadyStateError, solve_steady, sweep
 
 DESIGNS = [dict(phi_x=0.1), dict(phi_x=-0.15, phi_y=0.1), dict(phi_x=0.05, sigma=0.1, L_ey=0.01, b_f1=0.02),
            dict(phi_x=0.2, phi_y=-0.1, sigma=-0.05, L_ey=-0.005)]
@@ -176,7 +176,7 @@ def test_root_vector_is_the_point_solve_and_its_verification():
     tol verifies nothing."""
     from castor_casadi.layout import W
     from castor_casadi.parameters import P_INDEX
-    from castor_casadi.steady_state import root_vector
+    from castor_casadi.steady.thesis import root_vector
     P = Parameters.table_ii().with_(phi_x=0.1)
     s = solve_steady(P, 0.3, branch="trailing")
     w, p, verified = root_vector(P, 0.3, "behind")

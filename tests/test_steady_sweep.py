@@ -10,7 +10,7 @@ import pytest
 from castor_casadi.cli import main
 from castor_casadi.parameters import P_NAMES, Parameters
 from castor_casadi.steady.kernels import CHUNK, default_threads
-from castor_casadi.steady_state import OUT_NAMES, point_function, solve_steady, steady_functions, sweep
+from castor_casadi.steady.thesis import OUT_NAMES, point_function, solve_steady, steady_functions, sweep
 
 IK, IV = P_NAMES.index("kappa"), P_NAMES.index("v_wc")
 

@@ -17,11 +17,11 @@ import pytest
 
 from castor_casadi import studies
 from castor_casadi.cli import main as cli_main
-from castor_casadi.kinematics import castor_kinematics
+from castor_casadi.mechanics.kinematics import castor_kinematics
 from castor_casadi.parameters import P_NAMES, Parameters
-from castor_casadi.small_angle import small_angle_steady_state
+from castor_casadi.steady.small_angle import small_angle_steady_state
 from castor_casadi.static import preferred_orientation
-from castor_casadi.steady_state import solve_steady
+from castor_casadi.steady.thesis import solve_steady
 
 #: seconds of CPU or more: left out of the fast tier (docs/testing.md)
 pytestmark = pytest.mark.heavy
@@ -353,7 +353,7 @@ def test_report_and_study_sources_refer_to_no_path_outside_the_repository(sim1):
 
 def test_conclusion_push_forces_are_eq16_with_P_f_030():
     """Erratum 28: 9.5 N and 21.01 N (Section VIII) are Eq. 16 (erratum 4) with P_f = 0.30, not 1/3."""
-    from castor_casadi.small_angle import push_force_straight
+    from castor_casadi.steady.small_angle import push_force_straight
     F = {s: float(push_force_straight(Parameters.table_ii(s, P_f=0.30))) for s in ("hard", "carpet")}
     assert F["hard"] == pytest.approx(9.5, abs=1e-12) and F["carpet"] == pytest.approx(21.01, abs=0.011)
     F13 = {s: float(push_force_straight(Parameters.table_ii(s))) for s in ("hard", "carpet")}

@@ -1,6 +1,6 @@
 """The CasADi model agrees with an independent plain-sympy derivation: the thesis chair
-(castor_casadi/reference_sympy.py) and chairs with several castors in shares mode
-(castor_casadi/reference_sympy_chair.py)."""
+(castor_casadi/bench/reference_sympy.py) and chairs with several castors in shares mode
+(castor_casadi/bench/reference_sympy_chair.py)."""
 import dataclasses
 
 import numpy as np
@@ -10,8 +10,8 @@ import sympy as sp
 from castor_casadi.chair import Castor, Chair, Share, builtin
 from castor_casadi.model import chair_model, model
 from castor_casadi.parameters import Parameters
-from castor_casadi.reference_sympy import _body_angular_velocity, derivation, reference_functions
-from castor_casadi.reference_sympy_chair import chair_reference
+from castor_casadi.bench.reference_sympy import _body_angular_velocity, derivation, reference_functions
+from castor_casadi.bench.reference_sympy_chair import chair_reference
 from conftest import random_design
 
 #: seconds of CPU or more: left out of the fast tier (docs/testing.md)
@@ -70,7 +70,7 @@ def test_reference_upright_castor_rolls_forward():
     assert np.abs(C).max() < 1e-12
 
 
-# --- chairs with several castors (castor_casadi/reference_sympy_chair.py) -------------------------------------
+# --- chairs with several castors (castor_casadi/bench/reference_sympy_chair.py) -------------------------------------
 CHAIR_RTOL = 1e-11
 
 

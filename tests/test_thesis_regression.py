@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from castor_casadi import steady_state
+from castor_casadi.steady import thesis as steady_state
 from castor_casadi.model import model
 from castor_casadi.parameters import Parameters
 

@@ -5,12 +5,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from castor_casadi import steady_state
+from castor_casadi.steady import thesis as steady_state
 from castor_casadi.mechanics import wheel
 from castor_casadi.model import Model, ModelOptions, model
 from castor_casadi.parameters import ParameterError, Parameters
 from castor_casadi.steady.equations import Equations
-from castor_casadi.steady_state import solve_steady, steady_functions
+from castor_casadi.steady.thesis import solve_steady, steady_functions
 from conftest import random_design
 from test_dynamics import random_state
 
@@ -120,7 +120,7 @@ def test_lagrange_equals_tmt_with_a_torus(rng, caregiver):
 
 @pytest.mark.heavy
 def test_sympy_reference_with_a_torus(rng):
-    from castor_casadi.reference_sympy import reference_functions
+    from castor_casadi.bench.reference_sympy import reference_functions
     ref, cas = reference_functions("constraint"), model("constraint")
     for _ in range(4):
         p = torus_design(rng).to_vector()

@@ -1,4 +1,4 @@
-"""`castor-casadi bench`: the benchmarks of `castor_casadi.benchmarks` (printed figures, never tests)."""
+"""`castor-casadi bench`: the benchmarks of `castor_casadi.bench.suite` (printed figures, never tests)."""
 from __future__ import annotations
 
 import contextlib
@@ -23,7 +23,7 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    from ..benchmarks import run_all, summary
+    from ..bench.suite import run_all, summary
     if args.json:
         import json
         with contextlib.redirect_stdout(io.StringIO()):

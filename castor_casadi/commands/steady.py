@@ -14,7 +14,7 @@ if "numpy" not in sys.modules:
 import numpy as np  # noqa: E402 (after the BLAS thread setting)
 
 from ..steady import BRANCHES, SWIVEL_MODELS
-from ..steady_checks import flag_counts
+from ..steady.checks import flag_counts
 from . import HELP
 from .common import (add_chair_option, add_design_options, design_of_args, dumps, parse_assignments,
                      parse_curvatures)

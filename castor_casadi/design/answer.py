@@ -6,7 +6,7 @@ job's verdict and report that judge the chosen design as it will be built and us
   trade-off front (design/pareto.py `stability_front`);
 - `flutter`: the flutter speed of the design and the reference castor with realistic masses, tyres and
   mounts, and the swivel damping that moves it above 3 m/s (castor_casadi.stability.flutter);
-- `slopes`: the straight line on cross-slopes and a ramp (castor_casadi.floors), design against reference;
+- `slopes`: the straight line on cross-slopes and a ramp (castor_casadi.steady.floors), design against reference;
 - the tolerance verdict (design/adjustment.py) and the occupant (design/occupant.py);
 - `bounds`: every bound of the problem with the rule behind it;
 - `leaves_out`: what the model does not know, derived from what the project models today.
@@ -182,10 +182,10 @@ def damping_for(chair, target: float, tol: float = 2e-2, c_max: float = 10.0, ca
 
 # --- slopes -------------------------------------------------------------------------------------------
 def slopes(design, reference, surfaces, floors=None) -> list:
-    """The straight line on each floor of ``floors`` (default castor_casadi.floors.FLOORS: +-2 % cross-slope,
+    """The straight line on each floor of ``floors`` (default castor_casadi.steady.floors.FLOORS: +-2 % cross-slope,
     a 1:12 ramp up) and surface, for the design at its chosen push position and the reference chair pushed
     from behind (b_P = 0): one JSON entry each with numeric grade and cross_slope."""
-    from .. import floors as fl
+    from ..steady import floors as fl
     floors = fl.FLOORS if floors is None else floors
     out = []
     for sf in surfaces:
@@ -257,7 +257,7 @@ def leaves_out(chair) -> list:
 
 
 def _turns_on_slopes() -> bool:
-    from .. import floors
+    from ..steady import floors
     return bool(getattr(floors, "TURNS_ON_SLOPES", False))
 
 

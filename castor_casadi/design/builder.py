@@ -3,7 +3,7 @@
 The chair is a built-in name, a chair file, a `Chair` or the thesis's `Parameters` (design/chairs.py); the
 objective and every option are rows of the registry (design/registry.py). The problem is assembled from
 blocks (design/problem.py; one file per block in design/blocks/): the buildable geometry (the free entries),
-the push position, the steady states of every scenario on chair_steady's equations, the objective's blocks
+the push position, the steady states of every scenario on the steady solver's equations, the objective's blocks
 (design/objectives/), then the blocks of the options that are set, in the registry's order. One IPOPT
 solve per start (design/verify.py: every optimum verified by the independent root solve), then the
 objective's own finish (the main job: the Pareto front, the summary, the verdict).
@@ -153,8 +153,8 @@ def design(chair=None, *, objective: str = MAIN_JOB, **options):
         names = ", ".join(name for name, _ in chair.structure.compliant)
         raise ParameterError(f"chair {chair.name}: castor {names} has compliances (a tyre that slips, a sprung mount "
                              "or an offset fork mass): the optimiser's steady states hold every castor to the "
-                             "no-slip rows of chair_steady; design the chair without them (Chair.without_compliances) "
-                             "and check the compliant one with stability or simulate")
+                             "no-slip rows of the steady solver; design the chair without them "
+                             "(Chair.without_compliances) and check the compliant one with stability or simulate")
     free = values["free"] if values["free"] is not None else obj.default_free(chair)
     entries, given = _free.resolve(chair, free, source)
     push_free = "b_P" in entries

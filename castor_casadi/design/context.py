@@ -45,7 +45,7 @@ class DesignContext:
     # blocks.steady_states
     n_scen: int = 0
     W: list = field(default_factory=list)          # per scenario: the steady unknowns w (SX)
-    outputs: list = field(default_factory=list)    # per scenario: chair_steady's outputs (SX)
+    outputs: list = field(default_factory=list)    # per scenario: the steady solver's outputs (SX)
     M_P: list = field(default_factory=list)        # per scenario: M_P = M'_P + b_P F_P (Eq. 20)
     F_P: list = field(default_factory=list)        # per scenario: the push force (N)
     states: dict = field(default_factory=dict)     # castor name -> CastorStates
@@ -76,7 +76,7 @@ class DesignContext:
 class Start:
     """One start of the multi-start as the blocks fill it (`verify.initialise`)."""
     design: dict                          # entry -> initial value of every free design entry
-    states: list | None = None            # per scenario: the solved steady state (chair_steady)
+    states: list | None = None            # per scenario: the solved steady state (castor_casadi.steady)
     F_P: np.ndarray | None = None         # per scenario: F_P (N) of `states`
     M_prime_P: np.ndarray | None = None   # per scenario: M'_P (N m) of `states`
     push: np.ndarray | None = None        # the push positions of the start (blocks.push)

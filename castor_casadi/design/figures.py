@@ -6,7 +6,7 @@
   swivel axis through D with its cant and rake, stem D -> F, fork F -> A, the wheel (its circle projected),
   contact point C, the swivel axis's ground point, mechanical and lateral trail, angles annotated;
 - ``moment_curves``: M_P over the curvature band on both floors, design beside the reference chair and the
-  thesis design (chair_steady's sweeps);
+  thesis design (the steady solver's sweeps);
 - ``push_lines``: the zero-moment push position b_P(1/r_turn) (Eq. 22; gaps where F_P = 0) on both floors,
   with the load range's ends;
 - ``pareto_front``: the trade-off front of summary.pareto with the chosen design marked;
@@ -27,7 +27,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from ..kinematics import N_Q, Q_INDEX, castor_kinematics
+from ..layout import Q
+from ..mechanics.kinematics import castor_kinematics
 from ..output import save_figure
 from ..parameters import N_P, P_NAMES, SURFACES, Parameters
 from . import steady
@@ -68,7 +69,7 @@ def _inches(fig, left, right, bottom, top, wspace=None):
 @functools.lru_cache(maxsize=None)
 def _geometry_function() -> ca.Function:
     """(q, p) -> points D, F, A, C, the swivel axis d3 and the fork triad R_NF (N components)."""
-    q, qd, p = ca.SX.sym("q", N_Q), ca.SX.sym("qd", N_Q), ca.SX.sym("p", N_P)
+    q, qd, p = ca.SX.sym("q", len(Q)), ca.SX.sym("qd", len(Q)), ca.SX.sym("p", N_P)
     k = castor_kinematics(q, qd, {n: p[i] for i, n in enumerate(P_NAMES)})
     return ca.Function("castor_geometry", [q, p], [k.r_D, k.r_F, k.r_A, k.r_C, k.d3, k.R_NF, k.l, k.t],
                        ["q", "p"], ["r_D", "r_F", "r_A", "r_C", "d3", "R_NF", "l", "t"])
@@ -90,8 +91,8 @@ def castor_geometry(design, delta: float | None = None, swivel: str = "multibody
     else:                                             # another swivel angle: the contact manifold's z_D
         from ..static import potential
         z_D = float(potential(params, [delta])["z_D"][0, 0])
-    q = np.zeros(N_Q)
-    q[Q_INDEX["delta"]], q[Q_INDEX["z_D"]] = delta, z_D
+    q = np.zeros(len(Q))
+    q[Q.index("delta")], q[Q.index("z_D")] = delta, z_D
     r_D, r_F, r_A, r_C, d3, R_NF, l, t = (np.asarray(x) for x in _geometry_function()(q, params.to_vector()))
     r_D, r_F, r_A, r_C, d3, l, t = (v.ravel() for v in (r_D, r_F, r_A, r_C, d3, l, t))
     ground = r_D + (-r_D[2] / d3[2]) * d3                 # where the swivel axis meets the floor z = 0

@@ -18,7 +18,7 @@ scales with v^2 and rolling resistance does not depend on v, so exactly
     S(v) = S_0 + S_2 v^2,      S_2 ~ m a_G (the centrifugal force at G, a_G ahead of the axle),
 
 and the critical speed is v_c = sqrt(-S_0 / S_2) where S_0 and S_2 differ in sign. `slope` computes S
-exactly (the implicit function theorem on chair_steady's steady residual); the NLP constrains S >= 0 at
+exactly (the implicit function theorem on the steady solver's steady residual); the NLP constrains S >= 0 at
 both ends of [V, top] (blocks/hands_off.py), which is S >= 0 at every speed between. The criterion leaves
 out one coupling: in the neighbouring motion the push and the rolling resistance no longer balance, so the
 chair accelerates along b1, and castors with mass off their swivel axes feel that acceleration (a relative
@@ -55,7 +55,7 @@ def analysable(chair) -> str:
 
 
 def straight_tangent(chair, v: float, swivel: str = "multibody"):
-    """(w, z, slope) of the straight run of ``chair`` at speed v: chair_steady's unknowns w (design.steady),
+    """(w, z, slope) of the straight run of ``chair`` at speed v: the steady solver's unknowns w (design.steady),
     their derivative z = dw/dkappa and the slope S = dM'_P/dkappa (N m per 1/m), all at kappa = 0."""
     from . import steady
     chair = chair.with_(v_wc=float(v))
@@ -202,7 +202,7 @@ def analyse(chair, surface: str, band=SPEED_BAND, v_design: float | None = None,
 def _critical(chair, sw, tol: float = 1e-5):
     """The critical speeds of a speed sweep: bracketed on its own speeds, refined by bisection to ``tol``
     relative (stability.CriticalSpeed, its mode classified just on the unstable side)."""
-    from ..linearise import crossings
+    from ..stability.linearise import crossings
     from ..stability import sweeps
     known = {float(v): m for v, m in zip(sw.values, sw.modes)}
 
@@ -240,7 +240,7 @@ def lowest_stable_speed(chair, surfaces, band=SPEED_BAND, swivel: str = "multibo
     """The lowest speed of the band from which ``chair`` is hands-off stable on every floor: the criterion's
     critical speed refined by the eigenvalues (a bracket of +-2 % around it); the band's bottom when the
     criterion has no crossing there and the chair is stable; None when it is not stable at the band's top."""
-    from ..linearise import crossings
+    from ..stability.linearise import crossings
     from ..stability import sweeps
     from ..stability.modes import growth
     worst = band[0]

@@ -14,9 +14,9 @@ generated C evaluates the same operations in the same order as CasADi's virtual 
 from the library returns the same iterates and optimum bit for bit (tests/test_nlp_cache.py).
 
 The entry is keyed by the problem's structure (`problem.compile_problem`'s tuple of block keys), the
-solver options, and the model version of `castor_casadi.function_cache` (every source file of the
+solver options, and the model version of `castor_casadi.compiled.function_cache` (every source file of the
 package, CasADi's version, the compiler), so an entry never describes another problem or an outdated
-model. Index and library live in the compile cache and follow its rules (`castor_casadi.cache`: owner-only
+model. Index and library live in the compile cache and follow its rules (`castor_casadi.compiled.cache`: owner-only
 folders, files refused when they may not be trusted, a library loaded only after its SHA-256 record
 matches); anything missing, refused or damaged means "build the NLP as without the cache".
 
@@ -45,10 +45,10 @@ from pathlib import Path
 
 import casadi as ca
 
-from .. import backend
-from ..cache import (UnsafeCache, load_verified, private_dir, process_alive, read_checked,
-                     remove_dead_temporaries, verified, write_private)
-from ..function_cache import model_version
+from ..compiled import backend
+from ..compiled.cache import (UnsafeCache, load_verified, private_dir, process_alive, read_checked,
+                              remove_dead_temporaries, verified, write_private)
+from ..compiled.function_cache import model_version
 
 #: the Functions of ``nlpsol``'s library form (the oracle and what nlpsol derives from it)
 NLP_FUNCTIONS = ("nlp", "nlp_f", "nlp_g", "nlp_grad", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")

@@ -179,8 +179,8 @@ def _shares_only(what: str):
 def _swivel_rule(chair, value):
     if value == "multibody" or chair.thesis_shape_problem() == "":
         return ""
-    return (f"the thesis's Eq. 23 swivel balance is verified by steady_state's solver, for thesis-shaped "
-            f"chairs only ({chair.thesis_shape_problem()})")
+    return (f"the thesis's Eq. 23 swivel balance is a design option for thesis-shaped chairs only "
+            f"({chair.thesis_shape_problem()})")
 
 
 TE, FM, SB = MAIN_JOB, "free_moment", "shortest_bar"

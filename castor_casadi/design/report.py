@@ -5,7 +5,7 @@ figures under ``figures/`` (`design.figures`) and ``design.toml`` (the design: a
 design file, loadable by ``--config`` and ``--chair``, any other chair as a chair file, loadable by
 ``--chair``; design/outputs.py).
 
-Every number in DESIGN.md's tables is re-evaluated here by the exact root solve (`chair_steady.solve`,
+Every number in DESIGN.md's tables is re-evaluated here by the exact root solve (`steady.solve`,
 through `reevaluate`), not copied from the optimiser: the scenarios' M_P, F_P and zero-moment push position and
 the turning effort; the tolerances are exact derivatives at those root solves (`design.tolerance`). The
 report states the largest difference between the summary's (the optimiser's) numbers and the root solve;
@@ -140,7 +140,7 @@ def render(summary: DesignSummary, ev: dict, sens: list, table: list, mc: dict, 
     L += ["## Verdict", ""] + [x for line in (summary.verdict or "(no verdict given)").splitlines() for x in (line, "")]
     L += [_glance(summary, ev), "", ra.NAMES, ""]
     L += ["## Scenarios (re-evaluated by the root solve)", "",
-          f"Every number in the tables below is the exact root solve (`chair_steady.solve`) of the design, printed to "
+          f"Every number in the tables below is the exact root solve (`steady.solve`) of the design, printed to "
           f"{DIGITS} significant digits; the largest difference from the optimiser's numbers is "
           f"{ev['max_difference']:.2e} (N m, N, m; at most {REEVALUATION_TOL:.0e} is accepted). "
           "M_P is the free moment at the chosen push position, b_P zero the push position that needs none "

@@ -89,7 +89,7 @@ def floors(a: dict) -> list:
     if not runs:
         return []
     L = ["## Floors that are not flat", "",
-         "The straight line at the design speed on the accessibility rules' floors (castor_casadi.floors: a "
+         "The straight line at the design speed on the accessibility rules' floors (castor_casadi.steady.floors: a "
          "2 % cross-slope falling either way, a 1:12 ramp up) on each surface: the design pushed at the chosen "
          "b_P, the reference chair pushed from behind (b_P = 0). M_P is what the caregiver holds; b_P zero where "
          "they would need none.", ""]

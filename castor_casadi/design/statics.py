@@ -46,17 +46,17 @@ def static_function() -> ca.Function:
     The contact constraint (Eq. 39) is affine in z_D (z_D moves D, and with it the whole castor,
     vertically), so z_D(delta) = -C(delta, 0) / (dC/dz_D) is exact; V = the model's potential energy
     (-P_f m_wc g z_D for the massless castor of Table II, plus fork and wheel weights) at that z_D."""
-    from ..kinematics import N_Q
+    from ..layout import Q
     from ..model import model
     m = model("constraint", "exact", "tmt")
     delta, z, p = ca.SX.sym("delta"), ca.SX.sym("z_D"), ca.SX.sym("p", len(P_NAMES))
     q = ca.vertcat(0, 0, 0, 0, delta, z)
-    C = m["C"](q, ca.SX.zeros(N_Q), p)[0]
+    C = m["C"](q, ca.SX.zeros(len(Q)), p)[0]
     dC = ca.jacobian(C, z)
     if ca.depends_on(dC, z):
         raise RuntimeError("the contact constraint is not affine in z_D; z_D(delta) needs a root solve")
     z_D = -ca.substitute(C, z, 0) / dC
-    V = m["energy"](ca.vertcat(0, 0, 0, 0, delta, z_D), ca.SX.zeros(N_Q), p)[1]
+    V = m["energy"](ca.vertcat(0, 0, 0, 0, delta, z_D), ca.SX.zeros(len(Q)), p)[1]
     return ca.Function("static_contact", [delta, p], [z_D, V, ca.jacobian(V, delta)],
                        ["delta", "p"], ["z_D", "V", "dV_ddelta"], {"cse": True})
 

@@ -1,7 +1,7 @@
-"""The steady states the design optimiser works on: chair_steady's equations, solves and sweeps.
+"""The steady states the design optimiser works on: the one steady solver's equations, solves and sweeps.
 
-The NLP's steady states are the residual of `chair_steady.equations.Equations` (the square system
-`chair_steady.solve` solves by Newton) with its unknowns w as NLP variables:
+The NLP's steady states are the residual of `castor_casadi.steady.equations.Equations` (the square system
+`castor_casadi.steady.solve` solves by Newton) with its unknowns w as NLP variables:
 
     w = (per castor delta, z_D, theta_dot; the free positions (springs mode: heave, pitch, roll, the
          fixed wheels' sliders); every multiplier of the chair model)
@@ -10,12 +10,13 @@ The NLP's steady states are the residual of `chair_steady.equations.Equations` (
 normal trail T_n = (t x (r_C - r_D)) . d3 (the moment arm of F_t about its swivel axis), the wheels'
 normal forces and the start of w from a solved state (`SteadyFunctions`). ``swivel="eq23"`` is the
 thesis's own swivel balance (Eq. 23, (r_C - r_D) x F_C . d3 = 0, its '.' markers) in place of each
-castor's delta row of Eq. 48; the multibody balance (default) is chair_steady's.
+castor's delta row of Eq. 48, the steady solver's option of that name (`steady.equations.options`); the
+multibody balance is the default.
 
-`solve` and `sweep` are `chair_steady.solve` / `chair_steady.sweep`; with ``swivel="eq23"`` on a
-thesis-shaped chair they are steady_state's (the solver that has the Eq. 23 option today), as a
-`chair_steady` result. `root` is the full w of a solved state, `derivatives` the exact partial
-derivatives the tolerance analysis needs (implicit function theorem on the residual).
+`solve` and `sweep` are `castor_casadi.steady.solve` / `castor_casadi.steady.sweep` with the swivel model
+(``"eq23"``: thesis-shaped chairs only, the registry's rule). `root` is the full w of a solved state,
+`derivatives` the exact partial derivatives the tolerance analysis needs (implicit function theorem on the
+residual).
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..chair_steady.equations import CASTOR_ROWS, CASTOR_UNKNOWNS
+from ..steady.equations import CASTOR_ROWS, CASTOR_UNKNOWNS
 
 SWIVEL_MODELS = ("multibody", "eq23")
 #: scale of a free position in the NLP (m or rad: the springs mode's heave, pitch, roll and sliders)
@@ -47,7 +48,7 @@ class SteadyFunctions:
     r_names: tuple          # the rows of the residual
     free: tuple             # the free positions (springs mode), after the castors' unknowns in w
     normal: tuple           # the multipliers that are wheel normal forces (springs mode), F_n = -lambda
-    out_names: tuple        # the outputs (chair_steady's Equations.out_layout)
+    out_names: tuple        # the outputs (the steady solver's Equations.out_layout)
     residual: ca.Function   # (w, p) -> residual
     outputs: ca.Function    # (w, p) -> outputs
     T_n: ca.Function        # (w, p) -> per castor normal trail (m)
@@ -68,37 +69,17 @@ def digest(structure, swivel: str) -> str:
     return hashlib.sha256(repr((structure, swivel)).encode()).hexdigest()[:12]
 
 
-def _eq23_rows(m, eq):
-    """Each castor's Eq. 23 row (r_C - r_D) x F_C . d3 / (m_wc g) and its place in Eq. 48 (the q entry
-    delta of the castor), F_C = F_l l + F_t t + F_n (0, 0, -1) at its contact."""
-    Ll, Lq = m.layouts["lambda"], m.layouts["q"]
-    lam = {k: eq.lam[i] for i, k in enumerate(Ll.names)}
-    _, F_rr, l, t = m["contact"](eq.q, eq.qd, eq.p)
-    r_C, r_D, _, d3 = m["castor_points"](eq.q, eq.p)
-    scale = eq.roles.chair(eq.p, "m_wc") * eq.roles.chair(eq.p, "g")
-    rows = {}
-    for i, c in enumerate(eq.castors):
-        F_t, F_n = -lam[m.name("tangent", c)], -lam[m.name("normal", c)]
-        F_l = F_rr[i] - lam[m.name("longitudinal", c)]
-        F_C = F_l * l[:, i] + F_t * t[:, i] + F_n * ca.vertcat(0, 0, -1)
-        rows[Lq.index(m.name("delta", c))] = ca.dot(ca.cross(r_C[:, i] - r_D[:, i], F_C), d3[:, i]) / scale
-    return rows
-
-
 @functools.lru_cache(maxsize=None)
 def functions(structure, swivel: str = "multibody") -> SteadyFunctions:
     """The Functions of `SteadyFunctions` (built once per structure and swivel model and process)."""
-    from ..chair_steady import kernels
     from ..model import chair_model
+    from ..steady import kernels
+    from ..steady.equations import options
     check_swivel(swivel)
     m = chair_model(structure)
-    eq = kernels.equations(m)
+    eq = kernels.equations(m, options(tuple(m.castors), swivel))
     n = len(eq.castors)
-    eom = ca.SX(eq.eom)
-    if swivel == "eq23":
-        for row, expr in _eq23_rows(m, eq).items():
-            eom[row] = expr
-    residual = ca.vertcat(eq.kinematic, eom)
+    eom, residual = eq.eom, eq.residual
     _, _, _, t = m["contact"](eq.q, eq.qd, eq.p)
     r_C, r_D, _, d3 = m["castor_points"](eq.q, eq.p)
     T_n = ca.vertcat(*(ca.dot(ca.cross(t[:, i], r_C[:, i] - r_D[:, i]), d3[:, i]) for i in range(n)))
@@ -111,7 +92,7 @@ def functions(structure, swivel: str = "multibody") -> SteadyFunctions:
     rows += [Ll.names[r] for r in eq.holonomic if Ll.names[r] not in rows]         # as Equations orders them
     r_names = tuple(f"constraint {k}" for k in rows) + tuple(f"Eq. 48 {k}" for k in m.layouts["q"].names)
     if len(r_names) != residual.numel() or len(w_names) != eq.w.numel():
-        raise RuntimeError("design: the steady-state residual is not the square system of chair_steady.equations "
+        raise RuntimeError("design: the steady-state residual is not the square system of steady.equations "
                            "(per castor delta, z_D, theta_dot, the free positions and the multipliers)")
     normal = tuple(k for k in Ll.names if k.startswith("normal")) if free else ()
     A = ca.jacobian(eom, eq.lam)
@@ -128,8 +109,8 @@ def functions(structure, swivel: str = "multibody") -> SteadyFunctions:
     outputs = eq.outputs
     out_names = tuple(eq.out_layout.names)
     if out_names != output_names(structure):
-        raise RuntimeError("design: chair_steady's output layout is not output_layout(castors, wheels, pose)")
-    o_fn = ca.Function("design_outputs", [eq.w, eq.p], [_with_residual(outputs, out_names, residual)], opts)
+        raise RuntimeError("design: the steady solver's output layout is not output_layout(castors, wheels, pose)")
+    o_fn = ca.Function("design_outputs", [eq.w, eq.p], [outputs], opts)
     b_P = eq.p[eq.roles.layout.index("b_P")]
     M_P = outputs[out_names.index("M_prime_P")] + b_P * outputs[out_names.index("F_P")]
     return SteadyFunctions(
@@ -141,18 +122,10 @@ def functions(structure, swivel: str = "multibody") -> SteadyFunctions:
 
 
 def output_names(structure) -> tuple:
-    """The names of chair_steady's outputs for a structure, without building its model."""
-    from ..chair_steady.equations import BODY_POSE, output_layout
+    """The names of the steady solver's outputs for a structure, without building its model."""
+    from ..steady.equations import BODY_POSE, output_layout
     pose = BODY_POSE if structure.load_mode == "springs" else ()
     return tuple(output_layout(structure.castors, structure.wheels, pose).names)
-
-
-def _with_residual(outputs, names, residual):
-    """The outputs with their "residual" entry the max-norm of ``residual`` (the Eq. 23 system's own)."""
-    from ..model import max_abs
-    out = ca.SX(outputs)
-    out[names.index("residual")] = max_abs(residual)
-    return out
 
 
 @functools.lru_cache(maxsize=None)
@@ -161,7 +134,7 @@ def start_function(structure, swivel: str = "multibody") -> ca.Function:
     springs mode's Newton start is built in the process)."""
     if structure.load_mode != "shares":
         return functions(structure, swivel).w_start
-    from ..function_cache import cached
+    from ..compiled.function_cache import cached
     name = f"design_w_start_{digest(structure, swivel)}"
 
     def build():
@@ -175,7 +148,7 @@ def start_function(structure, swivel: str = "multibody") -> ca.Function:
 def derivatives(structure, swivel: str = "multibody") -> ca.Function:
     """(w, p) -> (dR/dw, dR/dp, dM_P/dw, dM_P/dp) at fixed w (partial derivatives), compiled and found by
     model version (`function_cache.cached`)."""
-    from ..function_cache import cached
+    from ..compiled.function_cache import cached
     name = f"design_M_P_sensitivity_{digest(structure, swivel)}"
 
     def build():
@@ -227,60 +200,25 @@ def scale(chair, w_names) -> np.ndarray:
 # --- solves and sweeps ---------------------------------------------------------------------------------
 def solve(chair, kappa: float | None = None, branch: str = "stable", swivel: str = "multibody",
           v_wc: float | None = None):
-    """One verified steady state (a `chair_steady.ChairSteadyState`) of a Chair (module docstring)."""
-    from .. import chair_steady
-    if swivel == "multibody":
-        return chair_steady.solve(chair, kappa=kappa, v_wc=v_wc, branch=branch)
-    return _thesis_state(chair, kappa, branch, swivel, v_wc)
+    """One verified steady state (a `castor_casadi.steady.ChairSteadyState`) of a Chair (module docstring)."""
+    from .. import steady as solver
+    _check_shape(chair, swivel)
+    return solver.solve(chair, kappa=kappa, v_wc=v_wc, branch=branch, swivel=swivel)
 
 
 def sweep(chair, kappa=None, branch: str = "stable", swivel: str = "multibody", vary=None) -> dict:
-    """Steady states over kappa (and ``vary``: {p entry: values}) of a Chair (`chair_steady.sweep`'s keys)."""
-    from .. import chair_steady
-    if swivel == "multibody":
-        return chair_steady.sweep(chair, kappa=kappa, branch=branch, vary=vary)
-    from .. import steady_state
-    params = _thesis_params(chair, swivel)
-    name = chair.castors[0].name
-    thesis = {k: ("P_f" if k == f"{name}.share" else k.split(".", 1)[1] if k.startswith(name + ".") else k)
-              for k in (vary or {})}
-    out = steady_state.sweep(params, kappa=kappa, branch=branch, swivel=swivel,
-                             vary={thesis[k]: v for k, v in (vary or {}).items()} or None)
-    res = {k: out[k] for k in ("F_P", "M_prime_P", "M_minus_P", "b_P", "M_P", "kappa", "v_wc", "stable",
-                               "eigenvalue", "residual", "F_rear_lateral")}
-    res |= {f"{name}.{k}": out[k] for k in ("delta", "z_D", "theta_dot", "F_t", "F_l", "F_n")}
-    return res
+    """Steady states over kappa (and ``vary``: {p entry: values}) of a Chair (`castor_casadi.steady.sweep`)."""
+    from .. import steady as solver
+    _check_shape(chair, swivel)
+    return solver.sweep(chair, kappa=kappa, branch=branch, vary=vary, swivel=swivel)
 
 
-def _thesis_params(chair, swivel):
+def _check_shape(chair, swivel):
     from ..chair import ChairError
-    why = chair.thesis_shape_problem()
+    why = chair.thesis_shape_problem() if swivel == "eq23" else ""
     if why:
         raise ChairError(f"swivel = {swivel!r} is the thesis's Eq. 23 swivel balance, solved for thesis-shaped "
                          f"chairs only; chair {chair.name}: {why}")
-    return chair.to_parameters()
-
-
-def _thesis_state(chair, kappa, branch, swivel, v_wc):
-    """steady_state.solve_steady's state of a thesis-shaped chair as a ChairSteadyState."""
-    from .. import steady_state
-    from ..chair_steady.results import CastorState, ChairSteadyState
-    params = _thesis_params(chair, swivel)
-    k = chair.use.kappa if kappa is None else kappa
-    s = steady_state.solve_steady(params, k, v_wc=v_wc, branch=branch, swivel=swivel)
-    name = chair.castors[0].name
-    castor = CastorState(name=name, eigenvalue=s.eigenvalue, stable=s.stable, branch=s.branch, flags=0,
-                         delta=s.delta, z_D=s.z_D, theta_dot=s.theta_dot, F_t=s.F_t, F_l=s.F_l, F_n=s.F_n,
-                         z_F=0.0, x_C=0.0, y_C=0.0, z_D_N=s.z_D)
-    weight = params.m_wc * params.g * (1 - params.P_f) / 2
-    wheels = ({"name": name, "kind": "castor", "F_n": s.F_n, "F_lateral": s.F_t},) + tuple(
-        {"name": w.name, "kind": "fixed", "F_n": weight, "F_lateral_axle_sum": s.F_rear_lateral}
-        for w in chair.wheels)
-    return ChairSteadyState(chair=chair.name, kappa=k, v_wc=params.v_wc if v_wc is None else v_wc, F_P=s.F_P,
-                            M_prime_P=s.M_prime_P, M_minus_P=s.M_minus_P, b_P=s.b_P, M_P=s.M_P,
-                            F_rear_lateral=s.F_rear_lateral, branch=s.branch, stable=s.stable,
-                            eigenvalue=s.eigenvalue, residual=s.residual, castors=(castor,), wheels=wheels,
-                            flags=0, pose={})
 
 
 def state_x(state) -> np.ndarray:

@@ -1,7 +1,7 @@
 """Manufacturing tolerances of a design: exact sensitivities of the free moment M_P and a Monte-Carlo check.
 
 Sensitivities are exact (no finite differences): at a verified steady state w of every scenario the steady
-residual R(w, p) = 0 (design/steady.py: chair_steady's equations) defines w(p), and the implicit function
+residual R(w, p) = 0 (design/steady.py: the steady solver's equations) defines w(p), and the implicit function
 theorem gives ``dw/dp = -(dR/dw)^-1 dR/dp``; M_P = M'_P(w, p) + b_P F_P(w, p) (Eq. 20) then has
 ``dM_P/dp = dM_P/dp|_w + dM_P/dw dw/dp``, all partial derivatives by CasADi's automatic differentiation.
 The parameters are every modified castor's built geometry and the push position b_P (named as the chair's
@@ -11,7 +11,7 @@ user writes them: ``phi_x`` on a one-castor chair, ``f1.phi_x`` else).
 (`TOLERANCES`), "±0.5° of cant changes M_P by ±x N m". `monte_carlo` checks that the linear estimate holds:
 ``n`` seeded samples of manufacturing error (uniform within the tolerances, or normal with the tolerance
 as 2 sigma) of the built geometry (`MANUFACTURED`: not b_P, which is where the caregiver holds the bar),
-solved by one compiled sweep per scenario (`chair_steady.sweep`, ``vary=``), against the linear prediction
+solved by one compiled sweep per scenario (`steady.sweep`, ``vary=``), against the linear prediction
 of the spread of M_P (its standard deviation, and the 95 % range of the linear map on the same samples).
 """
 from __future__ import annotations

@@ -3,7 +3,7 @@ and the naming of conflicting blocks of an infeasible request.
 
 Success is claimed only when it is verified (`check`): IPOPT reports success, the constraint violation
 computed here from g, x and their bounds is <= CONSTRAINT_TOL, and the independent root solve of every
-scenario at the optimum (`design.steady.solve`: `chair_steady.solve`, trailing branch) converges, puts
+scenario at the optimum (`design.steady.solve`: `steady.solve`, trailing branch) converges, puts
 every castor on its trailing branch and agrees with the NLP's steady state to VERIFY_ATOL + VERIFY_RTOL
 |value| in F_P, M'_P, M_P, every castor's delta (modulo 2 pi), z_D, theta_dot, F_t, F_l, F_n and, in springs
 mode, every wheel's F_n and the chair's pose.
@@ -37,7 +37,7 @@ VERIFY_RTOL = 1e-8
 #: relative distance to a bound below which a variable or an inequality row counts as active
 ACTIVE_TOL = 1e-7
 #: the solver of the re-evaluation, as messages name it
-SOLVER = "chair_steady.solve"
+SOLVER = "steady.solve"
 
 
 _SCENARIO = re.compile(r"\[s(\d+)\]")

@@ -3,15 +3,15 @@
 - `load`: a built-in chair or a chair file (castor_casadi.chair);
 - `reference_of`: the reference chair of a design (the same chair, every modified castor upright, pushed
   from behind; castor_casadi.design.chairs, docs/optimiser.md);
-- `band_sweep`: the exact steady states over the curvature band (castor_casadi.chair_steady, the compiled
+- `band_sweep`: the exact steady states over the curvature band (castor_casadi.steady, the compiled
   chunk kernels, branch "any": an unstable point is drawn and flagged, never dropped) and `flag_messages`,
-  its plausibility flags as sentences (castor_casadi.steady_checks);
+  its plausibility flags as sentences (castor_casadi.steady.checks);
 - `castor_views`: each castor's points and wheel rim at its running swivel angle, the design report's
   drawing (castor_casadi.design.figures.castor_geometry, the kinematics of Appendix A);
 - `potentials`: the swivel potential over a turn, the preferred orientation and the start-up barrier
   (castor_casadi.static);
 - `hands_off`: the free chair's eigenvalues over speed, its critical speeds and its castors' flutter speeds
-  (castor_casadi.stability, castor_casadi.linearise.crossings, castor_casadi.stability.flutter), with
+  (castor_casadi.stability, castor_casadi.stability.linearise.crossings, castor_casadi.stability.flutter), with
   realistic castor masses and, on request, realistic tyres (castor_casadi.stability.tyres);
 - `optimise` and `design_report`: the main job (castor_casadi.design) and its DESIGN.md, run in a child
   process by jobs.py.
@@ -24,16 +24,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import chair_steady, stability, static
+from .. import stability, static, steady
 from ..chair import BUILTINS, Chair, builtin, load_chair
 from ..chair.statics import shares_for_centre
 from ..design import chairs as design_chairs
 from ..design.figures import castor_geometry
-from ..linearise import crossings
+from ..stability.linearise import crossings
 from ..parameters import SURFACES
 from ..stability.flutter import flutter_speeds
 from ..stability.tyres import TYRE_KINDS, TYRE_KEYS, with_realistic_tyres
-from ..steady_checks import FLAGS
+from ..steady.checks import FLAGS
 
 #: the chair's castor masses are used for the hands-off stability when any is given; a chair whose
 #: castors are all massless (the thesis's model) gets realistic ones (castor_casadi.stability.masses)
@@ -41,7 +41,7 @@ MASS_KEYS = stability.masses.MASS_KEYS
 #: the castor tyres of the stability: the chair's own ("rigid" when it has none: rolling without slip),
 #: or realistic tyres, mounts and bearing damping of a kind (castor_casadi.stability.tyres)
 TYRES = ("chair",) + tuple(TYRE_KINDS)
-#: what a flag of steady_checks means on the page, and a word of its sentence (steady_checks.warning_texts)
+#: what a flag of steady.checks means on the page, and a word of its sentence (steady.checks.warning_texts)
 FLAG_TEXT = {"unstable": ("no stable branch", "unstable"),
              "stem_below_floor": ("castor stem below the floor", "below the floor"),
              "turn_centre_inside": ("turning centre inside the wheelbase", "turning centre"),
@@ -67,10 +67,10 @@ def reference_of(chair):
 
 # --- steady states over the curvature band --------------------------------------------------------------
 def band_sweep(chair, kappa) -> dict:
-    """The chair's exact steady states at the curvatures ``kappa`` (chair_steady.sweep, branch "any"):
+    """The chair's exact steady states at the curvatures ``kappa`` (steady.sweep, branch "any"):
     the sweep's columns (F_P, M_P, b_P, stable, flags, per castor NAME.delta, ...), each point as a state
     by ``.state(i)``."""
-    return chair_steady.sweep(chair, kappa=np.asarray(kappa, float), branch="any")
+    return steady.sweep(chair, kappa=np.asarray(kappa, float), branch="any")
 
 
 def flag_messages(out) -> list[tuple]:

@@ -3,7 +3,7 @@ any chair: `build_fmu`.
 
 Data flow: the free-input model's CasADi Functions (`castor_casadi.model`: ``model("free")`` for the
 thesis chair on the legacy p, ``chair_model(structure, "free")`` for a chair on its p layout; rhs,
-outputs, the projection of Appendix F.E) -> C by `castor_casadi.backend.c_source` (the generator and
+outputs, the projection of Appendix F.E) -> C by `castor_casadi.compiled.backend.c_source` (the generator and
 options of generated/ and ``codegen --chair``) -> sources/castor_fmu_model.c; the variables read off the
 model's layouts (`spec`, `variables`) -> sources/castor_fmu_layout.h and modelDescription.xml; the FMI
 wrapper sources/castor_fmi2.c (one fixed file of this package for every chair). The shared library
@@ -32,7 +32,7 @@ from io import BytesIO
 from pathlib import Path
 
 from .. import io
-from ..backend import compiler
+from ..compiled.backend import compiler
 from .description import model_description
 from .sources import MODEL_BASENAME, WRAPPER, sources
 from .spec import THESIS_IDENTIFIER, fmu_spec

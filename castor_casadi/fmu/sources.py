@@ -1,5 +1,5 @@
 """The C of an FMU: the generated model functions castor_fmu_model.c/.h (by
-`castor_casadi.backend.c_source`, the generator and options of generated/ and of ``codegen --chair``), the
+`castor_casadi.compiled.backend.c_source`, the generator and options of generated/ and of ``codegen --chair``), the
 value-reference layout castor_fmu_layout.h and the FMI wrapper castor_fmi2.c (one fixed file of this
 package for every FMU: everything model-specific comes from the two generated headers); `sources`.
 
@@ -18,7 +18,7 @@ from importlib import resources
 
 import casadi as ca
 
-from ..backend import c_source
+from ..compiled.backend import c_source
 from ..parameters import range_text
 from .spec import SHARE_TOL, STEP, FmuSpec
 from .variables import Variable, bounds, c_number

@@ -2,7 +2,7 @@
 
 - linear.py: the chair's equations about its steady state (free chair: constant push force F_P on the
   push line that needs no free moment; or the thesis's prescribed motion), in body-frame velocities, by
-  castor_casadi.linearise;
+  castor_casadi.stability.linearise;
 - modes.py: eigenvalues as modes (oscillatory, real, neutral; stable; what moves);
 - sweeps.py: eigenvalues over speed, castor trail and castor mass, the critical speeds;
 - masses.py: realistic castor masses and inertias (0.5 kg fork, 0.3 kg disc wheel);

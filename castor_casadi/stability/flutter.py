@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..linearise import crossings
+from .linearise import crossings
 from .sweeps import BRACKET_POINTS, Sweep, modes_at
 
 #: parts of a castor's motion in the mode labels (castor_casadi.stability.linear)

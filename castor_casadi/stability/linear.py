@@ -28,7 +28,7 @@ Coordinates (``frame``):
   (M' = S^T M S, f' = S^T (f - M S_dot u), the constraints of (q, S u)). They do not depend on x_B, y_B,
   zeta_z (a chair on a level floor), which drop out as ignorable, and a steady turn is an operating point
   with constant u. The speeds are ``x_B_dot`` = u_1 (forward speed) and ``zeta_z_dot`` = omega (yaw rate).
-- ``"inertial"``: the model's own coordinates (castor_casadi.linearise as for the bicycle); straight
+- ``"inertial"``: the model's own coordinates (castor_casadi.stability.linearise as for the bicycle); straight
   running only (in a turn x_B_dot, y_B_dot are not constant); the heading zeta_z is then a state, with
   a zero eigenvalue. Both frames give the same eigenvalues otherwise (a test).
 
@@ -41,7 +41,7 @@ depend on the speed, Eq. 10), as is its heading: structural zero eigenvalues.
 
 On an inclined floor (castor_casadi.mechanics.floor) the equations depend on the heading zeta_z (the
 weight's pull along the floor turns relative to the chair as it yaws), so zeta_z is a state in both
-frames; only the straight run is a steady motion there (chair_steady refuses a turn). The heading enters
+frames; only the straight run is a steady motion there (the steady solver refuses a turn). The heading enters
 the equations through gravity alone, so it is neutral exactly when the potential's second derivatives
 by the heading and the chair's other non-ignorable coordinates vanish at the operating point (the
 weights' yaw stiffness, W (a_G sin(grade) - b_G sin(cross_slope)) for the chair's weight: a pure
@@ -59,7 +59,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..linearise import ConstrainedEquations, Linearisation, LinearisationError
+from .linearise import ConstrainedEquations, Linearisation, LinearisationError
 
 CAREGIVERS = ("free", "constraint")
 FRAMES = ("body", "inertial")

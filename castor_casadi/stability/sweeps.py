@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..linearise import crossings
+from .linearise import crossings
 from .linear import linearisation
 from .masses import with_castor_masses
 from .modes import classify, growth
@@ -121,7 +121,7 @@ def critical_speeds(chair, speeds, kappa: float = 0.0, caregiver: str = "free", 
                     frame: str = "body", branch: str = "trailing", known: Sweep | None = None,
                     decimals: int | None = None) -> list[CriticalSpeed]:
     """The speeds in [min, max] of ``speeds`` where the largest real part of the non-neutral
-    eigenvalues changes sign (castor_casadi.linearise.crossings: bracketed on at least BRACKET_POINTS
+    eigenvalues changes sign (castor_casadi.stability.linearise.crossings: bracketed on at least BRACKET_POINTS
     speeds, refined by bisection to 1e-10 relative). ``known``: a speed sweep of the same chair with the
     same settings (`sweep`), whose modes are used at its speeds instead of solving them again (the same
     numbers). ``decimals``: refine only until the bracket's ends agree when rounded to this many decimals

@@ -1,7 +1,7 @@
 """The exact steady state (uniform circular motion) of any chair: the one steady-state solver.
 
 Any number of castors, fixed wheels on one rigid axle, loads by shares or by springs; the thesis chair is
-a chair like any other, and the thesis API (`castor_casadi.steady_state`: `Parameters`, the legacy p,
+a chair like any other, and the thesis API (`castor_casadi.steady.thesis`: `Parameters`, the legacy p,
 generated/) is a binding onto this solver.
 
 - `solve(chair, kappa, v_wc, branch, ...)` -> `ChairSteadyState` (one point), `sweep(chair, ...)` -> arrays;

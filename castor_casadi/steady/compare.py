@@ -1,7 +1,7 @@
 """The thesis's small-angle approximation beside an exact steady state (the ``small_angle`` option of
 `solve` and `sweep`): the comparison of the thesis's Section V-C, on any chair in load mode "shares".
 
-How it attaches, and why: the small-angle formulas (`castor_casadi.small_angle`, Eqs. 25-34 as printed
+How it attaches, and why: the small-angle formulas (`castor_casadi.steady.small_angle`, Eqs. 25-34 as printed
 with the errata fixed) are *castor* formulas: each castor's lateral force (Eq. 25) and its force and
 moment at its mount D (Eqs. 30-32) follow from its own geometry, its swivel angle and its loads, first
 order in its cant, rake and bank (Assumption 14) for a massless castor (Assumption 15) with a disc tyre.
@@ -11,7 +11,7 @@ F_P and M'_{-P} then follow from the Fig. 9 split (`terms`): the exact chair-lev
 fixed wheels, axle) plus each castor's small-angle terms -F_B1,D and M_B3,D - b_f F_B1,D + a_f F_B2,D.
 The difference from the exact solution is the small-angle error alone (the swivel angle is shared),
 which is what `study` plots as 'x' for the thesis chair. For the thesis chair these are the numbers of
-`castor_casadi.small_angle.small_angle_steady_state` with the exact delta (tests/test_steady_options.py).
+`castor_casadi.steady.small_angle.small_angle_steady_state` with the exact delta (tests/test_steady_options.py).
 The small-angle formulas stay a module of their own: they are plain numpy (and sympy, which checks them
 against the exact kinematics), not part of the compiled solve.
 """
@@ -21,7 +21,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .. import small_angle as sa
+from . import small_angle as sa
 
 #: a castor's parameters that the small-angle formulas read (thesis names)
 CASTOR_PARAMETERS = ("phi_x", "phi_y", "sigma", "L_ex", "L_ey", "L_df", "r_w")

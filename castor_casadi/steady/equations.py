@@ -66,7 +66,7 @@ _CHAIR_OUT = (
     Entry("F_rear_lateral", "N", "", "Eq. 42",
           "lateral force of the ground on the rigid axle, the sum over its fixed wheels (-lambda_B_tangent)"),
     Entry("residual", "-", "", "", "max-norm of the scaled steady-state residual"),
-    Entry("flags", "-", "", "", "bit mask of steady_checks.FLAGS of the root (all but 'unstable'; flags.py)"),
+    Entry("flags", "-", "", "", "bit mask of steady.checks.FLAGS of the root (all but 'unstable'; flags.py)"),
 )
 _POSE_OUT = {"z_B": Entry("z_B", "m", "z_B", "", "heave of the chair from its reference pose (springs mode)"),
              "zeta_y": Entry("zeta_y", "rad", "zeta_y", "", "pitch of the chair (springs mode; + lifts the front)"),
@@ -84,7 +84,7 @@ _CASTOR_OUT = (
     Entry("x_C", "m", "", "A.22", "contact point C along n1 (B at the origin, yaw 0)"),
     Entry("y_C", "m", "", "A.22", "contact point C along n2"),
     Entry("z_D_N", "m", "", "A.19", "height coordinate of the connection D (z down; = z_D in shares mode)"),
-    Entry("flags", "-", "", "", "bit mask of the castor's steady_checks.FLAGS (flags.py)"),
+    Entry("flags", "-", "", "", "bit mask of the castor's steady.checks.FLAGS (flags.py)"),
 )
 CASTOR_OUT_NAMES = tuple(e.name for e in _CASTOR_OUT)
 #: a castor's outputs beside those above where the castors slip or give (C_alpha, k_lat; compliant.py): JSON
@@ -250,7 +250,7 @@ class Equations:
         C = m["C"](q, qd_u, p)
         rows = ca.vertcat(*(C[Ll.index(r)] for r in CHAIR_ROWS))
         if ca.depends_on(rows, self.x):
-            raise ValueError("chair_steady: the chair-level constraints involve castor coordinates; "
+            raise ValueError("steady state: the chair-level constraints involve castor coordinates; "
                              "the chair's rates are not determined by them alone")
         J = ca.jacobian(rows, u)
         rates = ca.solve(J, -ca.substitute(rows, u, ca.SX.zeros(3)))

@@ -1,13 +1,13 @@
-"""The plausibility flags of a steady state (steady_checks.FLAGS) as outputs of the compiled kernel, in SX.
+"""The plausibility flags of a steady state (steady.checks.FLAGS) as outputs of the compiled kernel, in SX.
 
 A converged root is a valid answer of the equations, not necessarily a state the chair can be in
-(steady_checks describes each check). The checks are comparisons of the root's own outputs, so the
+(steady/checks.py describes each check). The checks are comparisons of the root's own outputs, so the
 kernel computes them with everything else, for one point and for every point of a sweep alike: per
 castor ``NAME.flags`` (its stem below the floor, its friction limit, its lift-off) and the chair's
 ``flags`` (any castor's, the turning centre inside the convex hull of all wheel contacts, an
 ill-conditioned b_P). Each is the sum of the FLAGS bits that hold (a float holding a whole number). The
 one flag that is no property of the root, ``unstable`` (no stable root of a castor, ``branch="any"``),
-is added by the branch choice (solve.py, sweep.py). `steady_checks.warning_texts` turns a mask into
+is added by the branch choice (solve.py, sweep.py). `steady.checks.warning_texts` turns a mask into
 sentences.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ import itertools
 
 import casadi as ca
 
-from ..steady_checks import B_P_MIN_F_P, FLAGS
+from .checks import B_P_MIN_F_P, FLAGS
 
 CASTOR_FLAGS = ("stem_below_floor", "lift_off", "friction")
 

@@ -93,7 +93,7 @@ def _c_name(name: str) -> str:
 
 @functools.lru_cache(maxsize=None)
 def _point_kernel(key, opts: Options) -> ca.Function:
-    from ..function_cache import cached
+    from ..compiled.function_cache import cached
     name = f"steady_point_{tag(key, opts)}"
 
     def build():
@@ -111,7 +111,7 @@ def point_kernel(t, opts: Options) -> ca.Function:
 
 @functools.lru_cache(maxsize=None)
 def _chunk_kernel(key, opts: Options, rows: tuple) -> ca.Function:
-    from ..function_cache import cached
+    from ..compiled.function_cache import cached
     Lp = _target(key).roles.layout
     name = f"steady_chunk_{tag(key, opts)}_{'x'.join(str(i) for i in rows) or 'none'}"
 

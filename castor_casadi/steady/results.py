@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..steady_checks import FLAGS, warning_texts
+from .checks import FLAGS, warning_texts
 from .equations import COMPLIANT_KEYS
 
 #: chair-level keys of `ChairSteadyState.as_json` (for a chair with one castor the castor's
@@ -130,7 +130,7 @@ def chair_branch(branches) -> str:
 
 def chair_warnings(state: ChairSteadyState, wheels: dict, mu: float, no_stable: bool) -> list[str]:
     """The sentences of a point's flags; a chair with one castor and the thesis's rear wheels gets
-    steady_checks' sentences word for word, other chairs name the castor of each castor flag."""
+    steady.checks' sentences word for word, other chairs name the castor of each castor flag."""
     if len(state.castors) == 1 and len(wheels) == 2:
         c = state.castors[0]
         o = {"stability": c.eigenvalue, "z_D": c.z_D_N, "z_F": c.z_F, "F_t": c.F_t, "F_n": c.F_n,

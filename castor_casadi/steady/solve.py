@@ -1,5 +1,5 @@
 """The exact steady state of any chair, one point: `solve` (and `solve_point`, the verified kernel call
-that `solve` and the thesis binding `castor_casadi.steady_state` share).
+that `solve` and the thesis binding `castor_casadi.steady.thesis` share).
 
 Branches, per castor: the kinematics of the castors do not couple (each castor's contact and rolling
 rows involve its own delta, z_D, theta_dot and the chair's prescribed motion), so each castor has its
@@ -24,7 +24,7 @@ import numpy as np
 
 from ..mechanics.floor import FLOOR_KEYS
 from ..parameters import ParameterError
-from ..steady_checks import FLAGS
+from .checks import FLAGS
 from . import kernels
 from .equations import BODY_POSE
 from .results import CastorState, ChairSteadyState, chair_branch, chair_warnings

@@ -4,7 +4,7 @@ The compiled chunk kernels of `kernels` evaluate every point; branches per casto
 are those of `solve.solve`, vectorised: a first pass with every castor on ``branch``'s first root, then,
 for ``branch`` "stable" / "any", one pass per castor over the points where that castor is unstable with
 its other root, and a last pass per resulting branch pattern (`run`, which the thesis binding
-`castor_casadi.steady_state.sweep` shares).
+`castor_casadi.steady.thesis.sweep` shares).
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import numpy as np
 
 from ..mechanics.floor import FLOOR_KEYS
 from ..parameters import ParameterError
-from ..steady_checks import FLAGS
+from .checks import FLAGS
 from . import kernels
 from .equations import BODY_POSE
 from .solve import (RESIDUAL_TOL, NoStableBranchError, SteadyStateError, check_branch, index, no_stable_message,

@@ -4,7 +4,7 @@ point, the CSV columns with their comment lines, and the printed table.
 Every chair gets the same JSON object (`ChairSteadyState.as_json`: a chair with one castor also has the
 thesis's top-level castor keys). The CSV file and the table come in two presentations, chosen by
 `presentation`: the thesis's (thesis `Parameters` and thesis-shaped chairs: one column per output of
-`castor_casadi.steady_state`, the Parameters in the comments) and the chair's (chair-level columns, then
+`castor_casadi.steady.thesis`, the Parameters in the comments) and the chair's (chair-level columns, then
 ``NAME.*`` per castor, the chair's p entries in the comments).
 """
 from __future__ import annotations
@@ -14,13 +14,13 @@ import numpy as np
 from ..layout import STEADY_DERIVED, steady_unit
 from ..mechanics.floor import FLOOR_KEYS
 from ..parameters import unit
-from ..steady_checks import FLAGS
+from .checks import FLAGS
 from .equations import COMPLIANT_KEYS, COMPLIANT_OUT
 from .results import CASTOR_JSON_KEYS, CHAIR_JSON_KEYS, ONE_CASTOR_KEYS
 from .target import Target
 
 _FLAGS_TEXT = ("flags: sum of " + ", ".join(f"{bit} {name}" for name, bit in FLAGS.items())
-               + " (castor_casadi.steady_checks)")
+               + " (castor_casadi.steady.checks)")
 _B_P_TEXT = "b_P = M_minus_P / F_P (Eq. 22) is left out: it is infinite where F_P = 0"
 _UNITS = "units: kappa 1/m, delta rad, forces N, moments N m, b_P m (docs/conventions.md); warnings: see --json"
 

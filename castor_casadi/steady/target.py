@@ -9,7 +9,7 @@ command and study lives here, not in the commands).
   (``chair.without_compliances()``, whose kernels give each point's start) marked ``compliant``, its source
   the chair itself; `solve` and `sweep` then refine every point with the compliances (`compliant`);
 - thesis `Parameters`: the thesis binding, the thesis model (`model.model()`) on the legacy 32-entry p
-  (`parameters.P_LAYOUT`) that generated/ and the thesis API (`castor_casadi.steady_state`) use.
+  (`parameters.P_LAYOUT`) that generated/ and the thesis API (`castor_casadi.steady.thesis`) use.
 
 A Target knows its p, names, p layout and output layouts without building the symbolic model: a steady
 point in a new process loads its compiled kernel by model version (`kernels`).
@@ -86,7 +86,7 @@ class Target:
     def design(self) -> str:
         """The design in a message: the parameters that differ from Table II, or the chair's name."""
         if self.thesis:
-            from ..steady_checks import design_changes
+            from .checks import design_changes
             return design_changes(self.source)
         return f"chair {self.name}"
 

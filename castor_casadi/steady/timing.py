@@ -21,8 +21,8 @@ def steady_timings(params=None, n_sweep: int = 10_000, repeat: int = 15, threads
     import tracemalloc
 
     from ..parameters import Parameters
-    from ..steady_state import OUT_NAMES, solve_steady, sweep
-    from ..steady_state import kernel_options, target
+    from .thesis import OUT_NAMES, solve_steady, sweep
+    from .thesis import kernel_options, target
     params = Parameters.table_ii(phi_x=0.1) if params is None else params
     threads = kernels.check_threads(threads)
     kappa = np.linspace(-1, 1, n_sweep)
@@ -86,7 +86,7 @@ def chair_sweep_timings(params=None, chair: str = "four_wheel", n_sweep: int = 1
     runs after one warm-up each (compiled kernels, caches), and their ratio."""
     from ..chair import builtin
     from ..parameters import Parameters
-    from ..steady_state import sweep as thesis_sweep
+    from .thesis import sweep as thesis_sweep
     from .sweep import sweep
     params = Parameters.table_ii(phi_x=0.1) if params is None else params
     target = builtin(chair)

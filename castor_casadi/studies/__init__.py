@@ -23,7 +23,7 @@ from .. import provenance
 from ..io import staged_folder, write_text
 from ..parameters import Parameters, surface as surface_of, surface_names
 from ..progress import Progress
-from ..steady_state import solve_steady
+from ..steady.thesis import solve_steady
 # what run_study needs, and the public names of the three modules (importable from castor_casadi.studies)
 from .figures import (F_P_TERMS, FIGURES, M_TERMS, QUANTITY, TEXT_SYMBOL, FigureQueue,
                       b_P_with_gaps, default_workers, figure7, figure8, figure_sim7, figure_terms, render_figure)
@@ -196,7 +196,7 @@ def _run_study(name, out: Path, coarse, base, progress, workers, figures, format
 
 
 def _compiled_files() -> set:
-    from ..backend import cache_dir
+    from ..compiled.backend import cache_dir
     d = cache_dir()
     return set(d.glob("*.so")) if d.is_dir() else set()
 

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..chair import builtin
 from ..parameters import Parameters, surface_names
-from ..steady_state import SteadyStateError
+from ..steady.thesis import SteadyStateError
 from .. import steady
 
 CHAIR = "four_wheel"

@@ -32,9 +32,9 @@ import numpy as np
 from ..layout import OUT, QD, STEADY_DERIVED
 from ..parameters import Parameters, surface as surface_of, surface_names, unit
 from ..progress import Progress
-from ..small_angle import push_force_straight, small_angle_steady_state
+from ..steady.small_angle import push_force_straight, small_angle_steady_state
 from ..static import preferred_orientation
-from ..steady_state import solve_steady, sweep
+from ..steady.thesis import solve_steady, sweep
 
 CANTS = (0.0, 0.1)              # Section V-A: sims 2-6 are run for both
 FIGURE_CANT = 0.1               # Section VI-B: Figs. 8b-f and 10-12 are for phi_x = 0.1 rad
@@ -111,7 +111,7 @@ METHOD_TEXT = {
              "settled multibody simulation)",
     "eq23": "exact steady state with the thesis's Eq. 23 swivel balance (steady_state.sweep swivel='eq23'; "
             "the thesis's '.' markers)",
-    "small_angle": "small-angle approximation (Eqs. 15, 21, 25; castor_casadi.small_angle) with delta from "
+    "small_angle": "small-angle approximation (Eqs. 15, 21, 25; castor_casadi.steady.small_angle) with delta from "
                    "the exact solution (Section V-C)",
     "small_angle_A77": "small-angle approximation with delta from A.77 as printed",
 }

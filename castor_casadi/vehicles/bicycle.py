@@ -16,7 +16,7 @@ to the right, steer delta positive to the right (about the steer axis pointing d
 up, wheel angles positive rolling forward. Table 1's positions are from the rear contact point in the
 upright reference configuration, its inertia components about each body's mass centre in those axes.
 
-`canonical` linearises the assembled equations about upright straight running (castor_casadi.linearise)
+`canonical` linearises the assembled equations about upright straight running (castor_casadi.stability.linearise)
 and returns the canonical matrices of M q_dd + v C1 q_dot + (g K0 + v^2 K2) q = 0 in q = (phi, delta).
 """
 from __future__ import annotations
@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 
 from ..layout import Entry, Layout
-from ..linearise import ConstrainedEquations, Linearisation, crossings
+from ..stability.linearise import ConstrainedEquations, Linearisation, crossings
 from ..mechanics import DOWN, Body, Constraint, Part, System, constant_force, rot_x, rot_y, rot_z, vec
 from ..mechanics import METHODS, steered, wheel
 

@@ -16,7 +16,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from castor_casadi import steady_state  # noqa: E402
+from castor_casadi.steady import thesis as steady_state  # noqa: E402
 from castor_casadi.model import model  # noqa: E402
 from castor_casadi.parameters import Parameters  # noqa: E402
 

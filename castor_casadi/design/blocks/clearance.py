@@ -5,8 +5,8 @@ so D's level is its z:
 
     h(delta_j) = z_top(delta_j) - z_D >= wheel_clearance   at the sampled swivel angles delta_j.
 
-The highest point comes from the model's kinematics (`kinematics.castor_kinematics`): it is the tyre's
-lowest point (`kinematics.contact_point`) seen from above, n -> -n and l -> -l, i.e. the wheel centre r_A
+The highest point comes from the model's kinematics (`mechanics.kinematics.castor_kinematics`): it is the tyre's
+lowest point (`mechanics.wheel.contact_point`) seen from above, n -> -n and l -> -l, i.e. the wheel centre r_A
 plus (r_w - r_c) along the wheel plane's most-upward unit vector and r_c up (a torus tyre's crown; r_c = 0:
 the thesis's disc, whose top is r_w from A). The castor's own frame: its castor view (design/chairs.py).
 """
@@ -31,11 +31,13 @@ FLAG_TOL = 1e-4
 @functools.lru_cache(maxsize=None)
 def wheel_top_function() -> ca.Function:
     """(q, p) -> r_top, the highest point of the castor tyre, and r_D (N components, m)."""
-    from ...kinematics import N_Q, castor_kinematics, contact_point   # the symbolic model: only when built
-    q, qd, p = ca.SX.sym("q", N_Q), ca.SX.sym("qd", N_Q), ca.SX.sym("p", N_P)
+    from ...layout import Q
+    from ...mechanics.kinematics import castor_kinematics   # the symbolic model: only when built
+    from ...mechanics.wheel import contact_point
+    q, qd, p = ca.SX.sym("q", len(Q)), ca.SX.sym("qd", len(Q)), ca.SX.sym("p", N_P)
     P = {n: p[i] for i, n in enumerate(P_NAMES)}
     k = castor_kinematics(q, qd, P)
-    top = contact_point(k.r_A, -k.l, k.s, -k.n, P)
+    top = contact_point(k.r_A, -k.l, k.s, -k.n, P["r_w"], P["r_c"])
     return ca.Function("wheel_top", [q, p], [top, k.r_D], ["q", "p"], ["r_top", "r_D"])
 
 
@@ -44,10 +46,10 @@ def clearance_function() -> ca.Function:
     """(delta, p) -> h = z_top - z_D (m; positive: the wheel's top is below D). The castor is rigid
     relative to D at a given swivel angle and the wheel's spin moves no point of the tyre's surface, so
     x_B, y_B, zeta_z, theta and z_D cancel in h and are set to 0."""
-    from ...kinematics import N_Q, Q_INDEX
+    from ...layout import Q
     delta, p = ca.SX.sym("delta"), ca.SX.sym("p", N_P)
-    q = [0.0] * N_Q
-    q[Q_INDEX["delta"]] = delta
+    q = [0.0] * len(Q)
+    q[Q.index("delta")] = delta
     top, r_D = wheel_top_function()(ca.vertcat(*q), p)
     return ca.Function("wheel_clearance", [delta, p], [top[2] - r_D[2]], ["delta", "p"], ["h"], {"cse": True})
 

@@ -3,7 +3,7 @@
 
 Per floor surface and each end of the band (the free moment of a straight run is all but linear in the
 cross-slope, so its worst case over the band sits at an end), the straight run on the inclined floor's model
-(chair_steady's residual of the chair on the floor of that cross-slope, its unknowns w NLP variables), its
+(the steady solver's residual of the chair on the floor of that cross-slope, its unknowns w NLP variables), its
 M_P at the shared push position, and an epigraph variable t >= |M_P|; the objective adds (t / t_ref)^2,
 t_ref the reference chair's worst |M_P| over the same band (pushed from behind), so that it weighs like the
 turning effort's squared ratios.
@@ -115,7 +115,7 @@ def from_plan(plan, value) -> list:
     """The registry's ``cross_slopes`` (LO, HI) in rad."""
     import math
 
-    from ... import floors
+    from ...steady import floors
     from ...parameters import ParameterError
     lo, hi = (float(x) for x in value)
     if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi and max(abs(lo), abs(hi)) < math.pi / 4):

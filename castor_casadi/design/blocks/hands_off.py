@@ -6,7 +6,7 @@ the criterion; docs/optimiser.md, "Hands-off stability").
 Per floor f and speed v_k (k = 0: V (1 - SPEED_MARGIN), k = 1: the band's top) the block adds
 
 * the straight-line steady state w_fk of the chair with realistic castor masses (`stability.masses`; their
-  inertias follow the design's stem and wheel) on its own p, chair_steady's residual R(w, p) = 0;
+  inertias follow the design's stem and wheel) on its own p, the steady solver's residual R(w, p) = 0;
 * its tangent over the curvature, z_fk = dw/dkappa, as the linear equations R_w z + dR/dkappa = 0 (the
   implicit function theorem; `design.steady.tangent`);
 * the row  S_fk = dM'_P/dkappa = M'_P,w z + dM'_P/dkappa >= 0  (scaled by m_wc g x 1 m^2).

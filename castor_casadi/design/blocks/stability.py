@@ -1,5 +1,5 @@
 """Castor stability: every castor's steady state stable in every scenario, its eigenvalue d delta_dot /
-d delta <= 0 (chair_steady's, on its contact manifold with the chair's motion prescribed: the castor swings
+d delta <= 0 (the steady solver's, on its contact manifold with the chair's motion prescribed: the castor swings
 back to its steady orientation). Not the chair's hands-off stability (that of the whole chair when the
 caregiver lets go, `castor_casadi.stability`)."""
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The steady states of every scenario as equality constraints: the chair's steady-state residual
-(design/steady.py, chair_steady's equations) with its unknowns w_s as NLP variables, so IPOPT gets CasADi's
+(design/steady.py, the steady solver's equations) with its unknowns w_s as NLP variables, so IPOPT gets CasADi's
 exact derivatives; per castor the trailing branch (|delta - delta_c| <= DELTA_MAX, theta_dot >= 0) and the
 normal trail T_n >= min_trail; in springs mode every wheel's normal force F_n >= 0 (in shares mode the
 loads are prescribed and positive). M_P = M'_P + b_P F_P (Eq. 20) at the context's push position of the

@@ -26,7 +26,7 @@ codegen/).
 `solve_steady` (one point) and `sweep` (many) evaluate the same compiled kernel and verify alike: every
 result is finite and its residual is at most ``tol``, else SteadyStateError names the residual and the
 design. Every point reports its stability (``eigenvalue`` = d delta_dot / d delta, ``stable``) and the
-flags of steady_checks (stem below the floor, turning centre inside the wheelbase, friction limit,
+flags of steady.checks (stem below the floor, turning centre inside the wheelbase, friction limit,
 lift-off, ill-conditioned b_P, no stable branch).
 """
 from __future__ import annotations
@@ -38,13 +38,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .layout import OUT, R, W
-from .parameters import P_INDEX, P_NAMES, Parameters
-from .steady.equations import SWIVEL_MODELS, Options  # noqa: F401 (Options: for the API)
-from .steady.solve import BRANCHES, RESIDUAL_TOL, NoStableBranchError, SteadyStateError, solve_point
-from .steady.sweep import points, run
-from .steady.target import target
-from .steady_checks import CHECK_NAMES, FLAGS, warning_texts
+from ..layout import OUT, R, W
+from ..parameters import P_INDEX, P_NAMES, Parameters
+from .equations import SWIVEL_MODELS, Options  # noqa: F401 (Options: for the API)
+from .solve import BRANCHES, RESIDUAL_TOL, NoStableBranchError, SteadyStateError, solve_point
+from .sweep import points, run
+from .target import target
+from .checks import CHECK_NAMES, FLAGS, warning_texts
 
 __all__ = ["BRANCHES", "CHECK_NAMES", "JSON_KEYS", "NoStableBranchError", "OUT_NAMES", "RESIDUAL_TOL", "R_NAMES",
            "SWIVEL_MODELS", "SteadyState", "SteadyStateError", "W_NAMES", "point_function", "point_warnings",
@@ -100,8 +100,8 @@ class SteadyState:
     """One exact steady-state point (SI units, signs of docs/conventions.md).
 
     ``stability`` (also readable as ``eigenvalue``) is d delta_dot / d delta in 1/s, negative where the
-    point is stable; ``flags`` is the steady_checks.FLAGS bit mask and ``warnings`` its sentences;
-    ``z_F``, ``x_C``, ``y_C`` are steady_checks.CHECK_NAMES; ``kappa`` and ``v_wc`` the point solved."""
+    point is stable; ``flags`` is the steady.checks.FLAGS bit mask and ``warnings`` its sentences;
+    ``z_F``, ``x_C``, ``y_C`` are steady.checks.CHECK_NAMES; ``kappa`` and ``v_wc`` the point solved."""
     delta: float
     z_D: float
     theta_dot: float
@@ -175,7 +175,7 @@ def solve_steady(params: Parameters, kappa: float | None = None, v_wc: float | N
     the stable root where one exists, else the trailing root with ``stable = False`` and an "unstable"
     warning; "trailing" / "leading" return that root. Raises SteadyStateError with the residual and the
     design when the residual stays above ``tol`` or a result is not finite. The result's ``warnings``
-    name implausible states (steady_checks)."""
+    name implausible states (steady.checks)."""
     t, opts = target(params), kernel_options(swivel)
     try:
         p, o, no_stable = solve_point(t, opts, kappa, v_wc, branch, tol)
@@ -209,13 +209,13 @@ def steady_functions(swivel: str = "multibody") -> dict:
     steady_residual: (w, p) -> residual (9)          R_NAMES
     steady_jacobian: (w, p) -> d residual / d w (9x9)
     steady_outputs:  (w, p) -> outputs               OUT_NAMES
-    steady_checks:   (w, p) -> z_F, x_C, y_C         steady_checks.CHECK_NAMES (stem end height, contact)
+    steady_checks:   (w, p) -> z_F, x_C, y_C         steady.checks.CHECK_NAMES (stem end height, contact)
     steady_solve_<behind|ahead>: (p) -> w            Newton from the geometric start (code-generatable)
     steady_point_<behind|ahead>: (p) -> outputs      solve + outputs
     """
     import casadi as ca
 
-    from .steady import kernels
+    from . import kernels
     opts = kernel_options(swivel)
     t = target(Parameters())
     eq = kernels.equations(t.model, opts)
@@ -244,7 +244,7 @@ def steady_functions(swivel: str = "multibody") -> dict:
 def point_function(geo: str, swivel: str = "multibody"):
     """(p) -> outputs (OUT_NAMES) for one geometric branch, evaluated by compiled generated C when
     available (tests compare the sweep with it)."""
-    from .backend import compiled
+    from ..compiled.backend import compiled
     return compiled(steady_functions(swivel)[f"steady_point_{geo}"])
 
 
@@ -267,14 +267,14 @@ def sweep(params, kappa=None, v_wc=None, branch="stable", swivel="multibody", pr
     """Many steady states in one call: ``params`` is one Parameters or a sequence (one per point);
     ``kappa`` and ``v_wc`` broadcast against it. Returns a dict of arrays: OUT_NAMES, CHECK_NAMES, b_P
     (NaN where F_P = 0), M_P, branch, stable, eigenvalue (= stability), kappa, v_wc and ``flags``
-    (steady_checks.FLAGS bit mask per point; `point_warnings` gives the sentences). ``branch`` as in
+    (steady.checks.FLAGS bit mask per point; `point_warnings` gives the sentences). ``branch`` as in
     `solve_steady`; raises SteadyStateError naming the points whose residual exceeds ``tol`` and
     NoStableBranchError for ``branch="stable"`` where a point has no stable branch. ``threads``: cores
     to use (default: all this process may use); ``chunk``: points per progress step. ``vary``: a mapping
     {parameter name: per-point values} of other parameters of ``params``, the fast path for many designs
     (no Parameters object per point; the values are checked as Parameters checks them)."""
-    from .parameters import _check_name
-    from .steady import kernels
+    from ..parameters import _check_name
+    from . import kernels
     _check_branch(branch)
     opts = kernel_options(swivel)
     threads = kernels.check_threads(threads)

@@ -33,9 +33,9 @@ import time
 import casadi as ca
 import numpy as np
 
-from . import backend
-from .benchmark_full_set import GOAL_OVER_SYMENGINE, bench_full_set
-from .parameters import Parameters
+from ..compiled import backend
+from .full_set import GOAL_OVER_SYMENGINE, bench_full_set
+from ..parameters import Parameters
 
 FULL_SET = ("M_bar", "C_q", "f", "Cqq_qd")
 #: The goals of issue 13 (figure -> (goal, unit)); `summary` says which are met.
@@ -152,8 +152,8 @@ def bench_steady(params: Parameters, repeat: int, n_sweep: int, r_turns) -> dict
     """`steady.timing.steady_timings` (the compiled kernel's own cost per point, a point of a sweep on one
     thread and on every core, one solve_steady call, the sweep's memory; interleaved repeats, wall and
     CPU time) and `simulation.simulate` to the protocol's steady state for each of r_turns."""
-    from .simulation import simulate
-    from .steady.timing import steady_timings
+    from ..simulation import simulate
+    from ..steady.timing import steady_timings
     print(f"Steady state, medians of {repeat} repeats (interleaved)")
     t = steady_timings(params, n_sweep=n_sweep, repeat=repeat)
     r = {"n_sweep": n_sweep, "threads": t["threads"], "kernel": t["kernel"], "kernel_cpu": t["kernel_cpu"],
@@ -193,7 +193,7 @@ def bench_steady(params: Parameters, repeat: int, n_sweep: int, r_turns) -> dict
 def bench_chair_steady(params: Parameters, repeat: int, n_sweep: int) -> dict:
     """A steady point of the built-in four_wheel chair in a one-thread sweep against the thesis chair's
     (`steady.timing.chair_sweep_timings`, CPU time, same run)."""
-    from .steady.timing import chair_sweep_timings
+    from ..steady.timing import chair_sweep_timings
     r = chair_sweep_timings(params, n_sweep=n_sweep, repeat=repeat)
     print(f"Steady state of a chair, sweep over {n_sweep} curvatures on one thread (CPU per point)")
     _line("four_wheel chair (steady.sweep)", r["chair_sweep_point_s"])
@@ -218,7 +218,7 @@ def _backend(name: str):
 
 def bench_integrator(params: Parameters, repeat: int) -> dict:
     """Simulator.run to steady state with CVODES on compiled C (ODE and Jacobian) and on the VM."""
-    from .simulation import Simulator
+    from ..simulation import Simulator
     print(f"Simulation integrator (CVODES, Simulator.run to |delta_dot| < 0.01 rad/s), medians of {repeat} "
           "repeats")
     r = {}
@@ -238,7 +238,7 @@ def bench_optimiser(repeat: int, scenario_counts=(), quick: bool = False) -> dic
     """The default problem of `optimise.optimise()` (phi_x, phi_y, sigma and one b_P, both surfaces),
     and the cost per call against the number of scenarios (curvatures x both surfaces); ``quick``: the
     main job's NLP is not compiled (`bench_main_job`)."""
-    from .optimise import optimise
+    from ..design.optimise import optimise
     print(f"Optimiser (default problem, multi-start included), medians of {repeat} repeats")
     t0 = time.perf_counter()
     res = optimise()
@@ -262,8 +262,8 @@ def bench_main_job(repeat: int, compile_nlp: bool = True) -> dict:
     share (the 15 solves: 3 starts, the far end of the push range and 11 Pareto points), which no
     faster Python around them can remove. Without ``compile_nlp`` (--quick) a missing library is not
     compiled (a minute of CPU whenever the model version is new): the NLP is built in every call."""
-    from .design import problem
-    from .design.main_job import design
+    from ..design import problem
+    from ..design.main_job import design
     def timed():
         t0, c0 = time.perf_counter(), time.thread_time()
         res = design(nlp_cache=True)
@@ -299,7 +299,7 @@ def bench_main_job(repeat: int, compile_nlp: bool = True) -> dict:
 
 def bench_sweep_scaling(params: Parameters, sizes) -> dict:
     """Seconds per point of `steady_state.sweep` against the number of points (one run each)."""
-    from .steady_state import sweep
+    from ..steady.thesis import sweep
     print("Sweep cost against size (one run each)")
     r = {}
     for n in sizes:
@@ -314,7 +314,7 @@ def bench_sweep_scaling(params: Parameters, sizes) -> dict:
 def run_all(quick: bool = False, repeat: int | None = None, peers: bool = True,
             processes: bool = True) -> dict:
     """Every benchmark, printed; returns the figures (`summary` turns them into the JSON layout)."""
-    from . import benchmark_chair, benchmark_process
+    from . import chair as benchmark_chair, process as benchmark_process
     repeat = repeat if repeat is not None else (3 if quick else 7)
     if repeat < 1:
         raise ValueError(f"--repeat = {repeat}; allowed: a positive integer")

@@ -74,8 +74,8 @@ class FloorRun:
 
 def _chair(chair):
     """A Chair for a Chair or thesis-shaped Parameters."""
-    from .chair import Chair
-    from .parameters import Parameters
+    from ..chair import Chair
+    from ..parameters import Parameters
     return Chair.from_parameters(chair) if isinstance(chair, Parameters) else chair
 
 
@@ -88,7 +88,7 @@ def straight_runs(chair, floors=(LEVEL, *FLOORS), branch: str = "stable") -> lis
     """The straight run (kappa = 0, the chair's v_wc) of ``chair`` on each floor of ``floors``, solved as one
     sweep of the inclined floor's model (castor_casadi.steady; SteadyStateError or
     NoStableBranchError where a point is not verified)."""
-    from . import steady
+    from .. import steady
     base = _chair(chair)
     floors = tuple(floors)
     out = steady.sweep(base, kappa=0.0, branch=branch,
@@ -122,7 +122,7 @@ def springs_counterpart(chair, h_G: float, k: float = 1.0e5, c: float = 500.0, n
     load transfer of G's height; on the level a castor carries W a_G / a_C of a three-wheeler (its
     contact's a_C lies L_ex behind its mount, where the shares put its load), so compare a design on a slope
     with the counterpart's own level run. A springs chair is returned as it is."""
-    from .chair import Castor, Chair, Spring
+    from ..chair import Castor, Chair, Spring
     chair = _chair(chair)
     if chair.load_mode != "shares":
         return chair

@@ -1,4 +1,4 @@
-"""A private, verified folder of compiled libraries (the store behind `castor_casadi.backend.compiled`).
+"""A private, verified folder of compiled libraries (the store behind `castor_casadi.compiled.backend.compiled`).
 
 Loading a shared library runs its code, so the cache is kept safe the way pip's and Python's own caches
 are:
@@ -162,7 +162,7 @@ def write_private(path: Path, data: bytes) -> None:
 
 
 #: the temporaries of a process in the cache folder: a file being written (`write_private`), a build
-#: folder (`castor_casadi.backend`'s compile) and a load folder (`load_verified`), named after its pid
+#: folder (`castor_casadi.compiled.backend`'s compile) and a load folder (`load_verified`), named after its pid
 TEMPORARY = re.compile(r"^\.(?:tmp|build|load)-(\d+)-")
 _swept: set = set()
 

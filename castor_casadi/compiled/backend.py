@@ -13,7 +13,7 @@ folder is ``$CASTOR_CASADI_CACHE`` or ``$XDG_CACHE_HOME/castor_casadi`` (default
 
 The cache folder and its files are checked before use (its path resolved once, every link on the way the
 user's or root's) and every library is verified by its SHA-256 and loaded through the descriptor it was
-hashed on (`castor_casadi.cache`); a folder or file that may not be trusted is refused (one line, then the
+hashed on (`castor_casadi.compiled.cache`); a folder or file that may not be trusted is refused (one line, then the
 virtual machine), a damaged library is rebuilt.
 """
 from __future__ import annotations
@@ -85,7 +85,7 @@ def compiler() -> tuple | None:
 @functools.lru_cache(maxsize=None)
 def native() -> bool:
     """Whether the compiler is GCC or Clang (by the name of the file it resolves to): the cache's libraries
-    are then built for this CPU (NATIVE_CFLAGS) and serial maps in SIMD lanes (castor_casadi.c_rewrite)."""
+    are then built for this CPU (NATIVE_CFLAGS) and serial maps in SIMD lanes (castor_casadi.compiled.c_rewrite)."""
     cc = compiler()
     name = os.path.basename(os.path.realpath(shutil.which(cc[0]) or cc[0])) if cc else ""
     return bool(re.search(r"(^|[-_])(gcc|clang)([-_.\d]|$)", name))

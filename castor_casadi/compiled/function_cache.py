@@ -9,7 +9,7 @@ outdated model), of CasADi's version, and of the compiler command and flags. The
 library; the Function is loaded from it directly (``casadi.external``).
 
 The index lives in the compile cache folder (``functions/`` in `backend.cache_dir`) and follows its
-rules (`castor_casadi.cache`): owner-only folders resolved once, files refused when they may not be
+rules (`castor_casadi.compiled.cache`): owner-only folders resolved once, files refused when they may not be
 trusted, and the library loaded only after its SHA-256 record matches, through the descriptor it was
 hashed on. Anything missing, damaged or refused falls back
 to ``build()`` + `backend.compiled` (which rebuilds what is needed), so the cache only ever saves time.
@@ -39,7 +39,7 @@ import casadi as ca
 from . import backend
 from .cache import UnsafeCache, load_verified, private_dir, read_checked, write_private
 
-PACKAGE = Path(__file__).resolve().parent
+PACKAGE = Path(__file__).resolve().parents[1]
 
 
 def _sources(folder: str, prefix: tuple = ()) -> list:

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import backend, benchmark_peers
+from ..compiled import backend
+from . import peers as benchmark_peers
 
 CHAIR = "four_wheel"
 GOAL = 1e-6          # s per state
@@ -29,8 +30,8 @@ def _states(m, p, n: int, seed: int = 20261215):
 
 def bench_chair_eom_set(repeat: int, n_map: int, name: str = CHAIR) -> dict:
     """Seconds per state of a built-in chair's full EoM set in compiled generated C (`bench_eom_set`)."""
-    from .chair import load_chair
-    from .model import chair_model
+    from ..chair import load_chair
+    from ..model import chair_model
     chair = load_chair(name)
     return {"chair": name, **bench_eom_set(chair_model(chair.structure), chair.to_vector(), repeat, n_map, name)}
 
@@ -39,7 +40,7 @@ def bench_eom_set(m, p, repeat: int, n_map: int, label: str) -> dict:
     """Seconds per state of model m's full EoM set (``eom_set``) in compiled generated C with the loop over
     n_map states in C (wall and CPU, interleaved repeats), and its largest deviation from the CasADi VM
     relative to the largest value."""
-    from .benchmarks import _line, interleaved
+    from .suite import _line, interleaved
     F = m["eom_set"]
     Q, QD = _states(m, p, n_map)
     X = np.vstack([Q, QD, np.repeat(p[:, None], n_map, axis=1)])
@@ -66,10 +67,10 @@ def bench_relaxing_tyres(repeat: int, n_map: int, name: str = CHAIR) -> dict:
     """CPU seconds per state of the EoM set of ``name`` with realistic castor masses (rigid tyres) and of
     the same chair with relaxing tyres on every castor (stability.tyres' solid tyre: C_alpha, sigma_r),
     measured alike, and their ratio (goal <= TYRE_GOAL)."""
-    from .chair import load_chair
-    from .model import chair_model
-    from .stability import with_castor_masses
-    from .stability.tyres import castor_compliances
+    from ..chair import load_chair
+    from ..model import chair_model
+    from ..stability import with_castor_masses
+    from ..stability.tyres import castor_compliances
     rigid = with_castor_masses(load_chair(name))
     loads = rigid.rest_loads()
     tyres = rigid.with_(**{f"{c.name}.{k}": v for c in rigid.castors for k, v in castor_compliances(

@@ -1,8 +1,10 @@
 """Kinematics of the thesis's wheelchair with one non-upright castor (thesis Appendix A), in CasADi SX.
 
 The formulas live in the components (castor_casadi.mechanics.components: chair_body, castor); this module
-keeps the thesis-shaped view of them: the coordinate names, the rotations, and `castor_kinematics`, the
-`Kinematics` of the thesis chair for given q, qd and parameters.
+keeps the thesis-shaped view of them: `Kinematics`, the points, triads and velocities of one castor of an
+assembled chair (`kinematics_of`), and `castor_kinematics`, those of the thesis chair for given q, qd and
+parameters. The coordinates' names and units are the layout's (castor_casadi.layout.Q), the rotations
+castor_casadi.mechanics.frames', the contact point castor_casadi.mechanics.wheel's.
 
 Conventions (docs/conventions.md): inertial triad N with z down; n is the ground normal pointing up;
 rotation matrices ``R_XY`` map components in triad Y to components in triad X (``^X R_Y``).
@@ -19,19 +21,9 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from .layout import Q
-from .mechanics import system, wheel
-from .mechanics.frames import angular_velocity, rot_x, rot_y, rot_z, vec
+from . import system
 
-__all__ = ["Q_NAMES", "Q_INDEX", "Q_UNITS", "Q_DOCS", "N_Q", "Kinematics", "contact_point", "kinematics_of",
-           "castor_kinematics", "angular_velocity", "rot_x", "rot_y", "rot_z", "vec"]
-
-Q_NAMES = Q.names
-Q_INDEX = {n: i for i, n in enumerate(Q_NAMES)}
-#: SI unit and meaning of each coordinate (q_dot: unit/s), from the layout
-Q_UNITS = Q.units()
-Q_DOCS = {e.name: e.doc for e in Q}
-N_Q = len(Q_NAMES)
+__all__ = ["Kinematics", "kinematics_of", "castor_kinematics"]
 
 
 @dataclass(frozen=True)
@@ -69,11 +61,6 @@ class Kinematics:
         return system.velocity(r, self.q, self.qd)
 
 
-def contact_point(r_A, l, s, n, P):
-    """The lowest point of the castor tyre (`mechanics.wheel.contact_point`) with the radii r_w, r_c of P."""
-    return wheel.contact_point(r_A, l, s, n, P["r_w"], P["r_c"])
-
-
 def kinematics_of(system, castor: str) -> Kinematics:
     """The `Kinematics` of an assembled chair with one castor (the chair body named ``body``); r_B is B at
     the height of the first fixed wheel's axle (A.18)."""
@@ -89,6 +76,6 @@ def kinematics_of(system, castor: str) -> Kinematics:
 def castor_kinematics(q, qd, P) -> Kinematics:
     """Appendix A for coordinates q, rates qd and parameters P (a mapping from thesis name to SX), by the
     thesis chair's components (castor_casadi.bindings.ThesisBinding)."""
-    from .bindings import ThesisBinding
+    from ..bindings import ThesisBinding
     chair_and_castor = ThesisBinding().components(P, "free", "exact")[:2]
     return kinematics_of(system.System(chair_and_castor, q, qd, name="thesis"), "f1")

@@ -7,14 +7,14 @@ fields are `castor_casadi.design.result.OptimisationResult`'s.
 """
 from __future__ import annotations
 
-from .design.blocks.geometry import ANGLE_NAMES, DEFAULT_BOUNDS
-from .design.blocks.push import PUSH_MODES
-from .design.blocks.sector import SECTOR_METHODS, SECTOR_TOL
-from .design.blocks.steady_states import DELTA_MAX
-from .design.result import OptimisationFailed, OptimisationResult, ScenarioResult
-from .design.scenarios import Scenario
-from .design.statics import normal_trail, static_profile, swivel_grid
-from .design.verify import CONSTRAINT_TOL, SUCCESS_STATUSES, VERIFY_ATOL, VERIFY_OUTPUTS, VERIFY_RTOL, StartOutcome
+from .blocks.geometry import ANGLE_NAMES, DEFAULT_BOUNDS
+from .blocks.push import PUSH_MODES
+from .blocks.sector import SECTOR_METHODS, SECTOR_TOL
+from .blocks.steady_states import DELTA_MAX
+from .result import OptimisationFailed, OptimisationResult, ScenarioResult
+from .scenarios import Scenario
+from .statics import normal_trail, static_profile, swivel_grid
+from .verify import CONSTRAINT_TOL, SUCCESS_STATUSES, VERIFY_ATOL, VERIFY_OUTPUTS, VERIFY_RTOL, StartOutcome
 
 __all__ = ["optimise", "OptimisationResult", "OptimisationFailed", "Scenario", "ScenarioResult", "StartOutcome",
            "normal_trail", "static_profile", "swivel_grid", "CONSTRAINT_TOL", "SUCCESS_STATUSES", "VERIFY_ATOL",
@@ -36,8 +36,8 @@ def optimise(params=None, *, free=DEFAULT_FREE, surfaces=("hard", "carpet"), cur
     ``surfaces`` and ``curvatures`` (kappa = 1/r_turn, 1/m) or ``scenarios``. The options are those of the
     registry (design/registry.py; None: the objective's default or off). The result is a success only
     when verified (IPOPT success, constraint violation <= CONSTRAINT_TOL, every scenario re-solved by
-    chair_steady.solve on the trailing branch and agreeing to VERIFY_ATOL + VERIFY_RTOL |value|)."""
-    from .design.builder import design
+    steady.solve on the trailing branch and agreeing to VERIFY_ATOL + VERIFY_RTOL |value|)."""
+    from .builder import design
     options = dict(free=free, surfaces=surfaces, curvatures=curvatures, scenarios=scenarios, push=push,
                    bar_length=bar_length, bounds=bounds, regularisation=regularisation, max_F_t=max_F_t,
                    max_F_P=max_F_P, preferred_sector=preferred_sector, sector_method=sector_method,

@@ -60,7 +60,7 @@ class ConstrainedEquations:
     def from_model(cls, m) -> "ConstrainedEquations":
         """The equations of a `castor_casadi.model.Model` (the thesis chair) or of any model with the
         same attributes (q, qd, p, M_bar, f, C_h, C_nh)."""
-        from .layout import Q
+        from ..layout import Q
         return cls(m.q, m.qd, m.p, Q.names, m.M_bar, m.f, m.C_h, m.C_nh)
 
     @property

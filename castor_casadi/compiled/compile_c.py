@@ -1,6 +1,6 @@
 """Compiling generated C for the compile cache: huge functions in pieces, the pieces in parallel, visibly.
 
-`build` rewrites CasADi's C for the local build (`castor_casadi.c_rewrite`: NULL checks once, huge
+`build` rewrites CasADi's C for the local build (`castor_casadi.compiled.c_rewrite`: NULL checks once, huge
 functions in segments of their own translation units, serial maps in SIMD lanes), compiles the
 translation units in parallel (at most one compiler per usable core; a segment at SEGMENT_FLAG) into
 objects, links them in a private temporary folder on relative file names (so every build gives the same
@@ -172,7 +172,7 @@ class _Report:
     in a log (builds estimated at LOG_ABOVE s or more); the same first and last line on a terminal."""
 
     def __init__(self, name, estimate, size, n_units, n_jobs, cache_label):
-        from .progress import Progress
+        from ..progress import Progress
         self.name, self.t0, self.stream = name, time.monotonic(), sys.stderr
         self.tty = bool(getattr(self.stream, "isatty", None) and self.stream.isatty())
         self.lines = self.tty or estimate >= LOG_ABOVE

@@ -19,12 +19,12 @@ import time
 from pathlib import Path
 
 #: the folder that holds the castor_casadi package being measured
-PACKAGE_ROOT = Path(__file__).resolve().parents[1]
+PACKAGE_ROOT = Path(__file__).resolve().parents[2]
 
 
 def optimise_quiet_flag() -> str:
     """``--no-report`` where `optimise` has it, else its older spelling ``--no-plot``."""
-    from .commands import optimise
+    from ..commands import optimise
     sub = argparse.ArgumentParser().add_subparsers()
     options = {o for a in optimise.add_parser(sub)._actions for o in a.option_strings}
     return "--no-report" if "--no-report" in options else "--no-plot"
@@ -77,7 +77,7 @@ def wall_seconds(args: list, repeat: int, cwd: str, warm_up: bool = True, env: d
 
 def bench_processes(quick: bool, repeat: int) -> dict:
     """Every command of `commands`; quick: one run each without warm-up (a smoke test of the figures)."""
-    from .benchmarks import fmt
+    from .suite import fmt
     repeat = 1 if quick else repeat
     print(f"Whole processes (wall time, median of {repeat} runs" + (", no warm-up: quick)" if quick else
                                                                    " after one warm-up)"))
@@ -108,7 +108,7 @@ def bench_cold_runs(repeat: int) -> dict:
     of COMPILES in that cache (the design NLP compiled in the run): the largest compiler peak (MB) of each,
     recorded by compile_c (CASTOR_CASADI_COMPILE_LOG). Wall and CPU time (the process and its compilers)."""
     import json
-    from .benchmarks import fmt
+    from .suite import fmt
     print("Cold and warm runs (a fresh compile cache; CPU time includes the compilers)")
     r = {"compile_peak_mb": {}}
     with tempfile.TemporaryDirectory(prefix="castor_cold_") as tmp:

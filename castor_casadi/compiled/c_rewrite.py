@@ -1,5 +1,5 @@
 """CasADi's generated C rewritten for the local compile cache: the same statements, compiled faster and run
-faster. generated/ stays CasADi's own C; only the libraries of `castor_casadi.backend.compiled` are built
+faster. generated/ stays CasADi's own C; only the libraries of `castor_casadi.compiled.backend.compiled` are built
 from this.
 
 A CasADi SX Function becomes one straight-line C function (assignments ``aN=...;``, input reads, output

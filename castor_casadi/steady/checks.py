@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .parameters import FIELD_NAMES, Parameters
+from ..parameters import FIELD_NAMES, Parameters
 
 FLAGS = {"unstable": 1, "stem_below_floor": 2, "turn_centre_inside": 4, "friction": 8, "lift_off": 16,
          "b_P_ill_conditioned": 32}

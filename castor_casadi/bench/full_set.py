@@ -4,7 +4,7 @@ The full set (M_bar, C_q, f, Cqq_qd) of the uniform-motion model is evaluated on
 
 * the generated C: CasADi's serial map of the model's fused ``eom_set`` over the N states, compiled by
   `backend.compiled` (the loop over the states in C; the compile cache's build: `backend.cflags` and
-  `castor_casadi.c_rewrite`, which evaluates the map's iterations in SIMD lanes), called once per batch
+  `castor_casadi.compiled.c_rewrite`, which evaluates the map's iterations in SIMD lanes), called once per batch
   through ``buffer()``; and, for reference, CasADi's C as written compiled with the portable flags
   (``-O2 -std=c99``, what generated/ is compiled with), CasADi's own map over the library (one call of the
   library per state), numpy-in calls and single Python calls (generated C, VM);
@@ -23,10 +23,13 @@ import time
 import casadi as ca
 import numpy as np
 
-from . import backend, benchmark_peers
-from .kinematics import N_Q
-from .parameters import Parameters
+from ..compiled import backend
+from . import peers as benchmark_peers
+from ..layout import Q as Q_LAYOUT
+from ..parameters import Parameters
 
+#: the number of generalized coordinates of the thesis chair (layout.Q)
+N_Q = len(Q_LAYOUT)
 #: the state at which the full set is evaluated (x_B, y_B, zeta_z, theta, delta, z_D) and its rates
 Q_BENCH = np.array([0.1, -0.2, 0.3, 1.0, 0.4, -0.27])
 QD_BENCH = np.array([0.8, 0.05, 0.4, 8.5, 0.3, 0.01])
@@ -39,7 +42,7 @@ GOAL_OVER_SYMENGINE = 0.9
 def full_set_function() -> ca.Function:
     """(q, qd, p) -> (M_bar, C_q, f, Cqq_qd) of the uniform-motion model: the model's fused ``eom_set``
     (one SX Function, common subexpressions shared; castor_eom_set in generated/)."""
-    from .model import model
+    from ..model import model
     return model("constraint")["eom_set"]
 
 
@@ -80,7 +83,7 @@ def _portable(F: ca.Function, n: int, rows: list):
 
 def bench_full_set(params: Parameters, repeat: int, n_map: int, peers: bool, quick: bool = False) -> dict:
     """The generated C and its peers per state on n_map states (see the module's docstring)."""
-    from .benchmarks import _line, _ratio, fmt, interleaved
+    from .suite import _line, _ratio, fmt, interleaved
     rounds = repeat if quick else max(ROUNDS, repeat)
     print(f"Full set (M_bar, C_q, f, Cqq_qd), CPU time of this thread, medians of {rounds} interleaved rounds, "
           f"N = {n_map} states")

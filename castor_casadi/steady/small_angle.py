@@ -14,7 +14,7 @@ rolling resistance opposes each wheel's own rolling direction (erratum 7), Eq. 1
 their places (erratum 4), ``B R_C`` of Eq. 28 without the spurious transpose of A.56/A.57 (erratum 22),
 ``a_f1 F_B2,D`` in A.54/A.65, not ``F_B1,f2`` (erratum 23), the arc tangent in A.86 (erratum 17), and
 Appendix D's stationary points complete (erratum 21). `first_order_expansion` re-derives every formula
-from the exact kinematics (docs/conventions.md; kinematics.py) and shows that one printed formula is
+from the exact kinematics (docs/conventions.md; mechanics/kinematics.py) and shows that one printed formula is
 *not* first-order correct: the turn radius A.75-A.77 lacks the rake term ``L_df phi_y cos(delta)``
 (erratum 20). With ``corrected=True`` the functions that depend on it (`kappa_from_delta`,
 `r_turn_from_delta`, `r_turn_small_delta`, `delta_from_kappa` and so `small_angle_steady_state` when
@@ -58,7 +58,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .parameters import Parameters
+from ..parameters import Parameters
 
 __all__ = [
     "delta_from_kappa", "kappa_from_delta", "r_turn_from_delta", "r_turn_small_delta",
@@ -483,7 +483,7 @@ def first_order_expansion() -> dict:
     """Re-derive Appendix B/C to first order from the exact kinematics, and compare with the printed
     formulas (this module's functions evaluated on sympy symbols).
 
-    Exact vectors as in kinematics.py, in triad D (zeta_z = 0, so B = N): R_BD = Ry(phi_y) Rx(phi_x),
+    Exact vectors as in mechanics/kinematics.py, in triad D (zeta_z = 0, so B = N): R_BD = Ry(phi_y) Rx(phi_x),
     R_DF = Rz(delta) Rx(sigma), n = R_BD^T (0, 0, -1), s = R_DF e_2, l = (n x s)/|n x s| (A.13),
     t = l x n (A.14), r_C/A = r_w l x s = r_w ((n.s) s - n)/|n x s| (A.22; |n x s| = sqrt(1 - (n.s)^2)),
     r_C/D = (0, 0, L_df) + R_DF (-L_ex, L_ey, 0) + r_C/A (A.20, A.21 erratum 3, A.23).

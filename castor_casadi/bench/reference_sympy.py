@@ -37,7 +37,7 @@ import functools
 import numpy as np
 import sympy as sp
 
-from .parameters import P_NAMES
+from ..parameters import P_NAMES
 
 CAREGIVER_MODES = ("constraint", "free")
 FUNCTION_NAMES = ("M_bar", "f", "C_q", "Cqq_qd", "C")

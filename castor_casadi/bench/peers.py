@@ -43,9 +43,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from . import backend
-from .kinematics import N_Q
+from ..compiled import backend
+from ..layout import Q as Q_LAYOUT
 
+#: the number of generalized coordinates of the thesis chair (layout.Q)
+N_Q = len(Q_LAYOUT)
 #: the four matrices of the full set, in the order of `benchmarks.FULL_SET`
 MATRICES = ("M_bar", "C_q", "f", "Cqq_qd")
 AGREE_TOL = 1e-9
@@ -119,7 +121,7 @@ def _graph(name: str, module_name: str):
             import symengine as se
             return [se.sympify(a) for a in args], [se.sympify(M) for M in mats]
         return args, mats
-    from .benchmark_full_set import full_set_function
+    from .full_set import full_set_function
     module = sp if module_name == "sympy" else __import__("symengine")
     return casadi_graph(full_set_function(), module)
 

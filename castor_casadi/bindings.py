@@ -151,3 +151,12 @@ class ChairBinding:
         return {"q": system.layouts["q"], "q_dot": system.layouts["q_dot"],
                 "lambda": system.lambda_layout("lambda" if caregiver == "constraint" else "lambda_free"),
                 "p": self.p_layout}
+
+
+def castor_kinematics(q, qd, P):
+    """Appendix A for coordinates q, rates qd and parameters P (a mapping from thesis name to SX): the
+    `mechanics.kinematics.Kinematics` of the thesis chair's body and castor (ThesisBinding's components)."""
+    from .mechanics.kinematics import kinematics_of
+    from .mechanics.system import System
+    chair_and_castor = ThesisBinding().components(P, "free", "exact")[:2]
+    return kinematics_of(System(chair_and_castor, q, qd, name="thesis"), "f1")

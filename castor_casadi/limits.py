@@ -30,6 +30,8 @@ import os
 import re
 import stat
 
+import numpy as np
+
 from .parameters import ParameterError
 
 #: the memory one run may take (bytes); the sizes below keep a run within it
@@ -189,6 +191,39 @@ def integer(text: str, what: str) -> int:
 # --- input files -------------------------------------------------------------------------------------------
 _KINDS = ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+def split_assignment(item: str, option: str, form: str, example: str) -> tuple[str, str]:
+    """``NAME=TEXT`` of a repeatable option (--set, --bound) as (NAME, TEXT)."""
+    name, sep, text = item.partition("=")
+    if not sep:
+        raise ParameterError(f"{option} {item!r}: expected {form}, e.g. {option} {example}")
+    return name.strip(), text
+
+
+def parse_curvatures(text: str, option: str = "--curvature", max_points: int | None = None,
+                     max_abs: float = KAPPA_MAX) -> np.ndarray:
+    """Curvatures 1/r_turn in 1/m: ``K``, ``K1,K2,...`` or ``START:STOP:N`` (N >= 1), in ASCII digits,
+    all finite and at most ``max_abs`` in magnitude (the model's curvature limit by default); at most
+    ``max_points`` of them (checked before any array is built)."""
+    parts = text.split(":")
+    try:
+        if len(parts) == 3:
+            start, stop, n = number(parts[0], option), number(parts[1], option), integer(parts[2], option)
+            if max_points is not None and n > max_points:
+                raise ParameterError(f"{option} {text!r}: N = {n} points is more than the {max_points} "
+                                     "one run solves; split the range into several runs")
+            if n >= 1 and all(math.isfinite(v) and abs(v) <= max_abs for v in (start, stop)):
+                return np.linspace(start, stop, n)
+        elif len(parts) == 1:
+            values = np.array([number(v, option) for v in text.split(",")])
+            if values.size and np.all(np.isfinite(values)) and np.all(np.abs(values) <= max_abs):
+                return values
+    except ParameterError as exc:
+        if "points is more than" in str(exc):
+            raise
+    raise ParameterError(f"{option} {text!r}: expected K, K1,K2,... or START:STOP:N (N >= 1), in 1/m, each "
+                         f"finite within [-{max_abs:g}, {max_abs:g}] 1/m (ASCII digits)")
 
 
 def read_input(path, what: str = "a chair or design file") -> str:

@@ -49,3 +49,16 @@ def save_figure(fig, path, **kwargs) -> Path | str:
     with open_output(path, binary=True) as fh:
         fig.savefig(fh, format=fmt, metadata=meta, **kwargs)
     return path if is_stdout(path) else Path(path)
+
+
+#: |b_P| beyond which a figure does not draw the push line (m): the asymptotes of Eq. 22 where F_P = 0
+B_P_LIMIT = 3.0
+
+
+def b_P_with_gaps(x, b_P, F_P, limit=B_P_LIMIT):
+    """x and b_P for plotting with the asymptotes of Eq. 22 as gaps: points with |b_P| > limit are
+    masked and a NaN is inserted wherever F_P changes sign between neighbours (no vertical lines)."""
+    x = np.asarray(x, float)
+    y = np.where(np.abs(b_P) <= limit, b_P, np.nan)
+    cross = np.flatnonzero(np.sign(F_P[:-1]) != np.sign(F_P[1:])) + 1
+    return np.insert(x, cross, np.nan), np.insert(y, cross, np.nan)

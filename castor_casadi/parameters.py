@@ -227,7 +227,8 @@ class Surface:
     ``label``: the name in a legend; ``description``: in report text; ``style``: matplotlib line
     keywords of its curves (the colour and marker tell the curves of one figure apart, the line style
     and fill the floors); ``marker``, ``marker_size``: its markers where a figure marks points by floor
-    (e.g. the small-angle approximation of Fig. 8)."""
+    (e.g. the small-angle approximation of Fig. 8); ``colour``: its curves' colour where a figure tells
+    the floors apart by colour (the straight-line optimiser's figure)."""
     name: str
     f_rf: float                     # castor rolling resistance coefficient (Eq. 10)
     f_rr: float                     # fixed (rear) wheels' rolling resistance coefficient (Eq. 9)
@@ -238,6 +239,7 @@ class Surface:
     marker: str = "x"
     marker_size: float = 6.0
     source: str = ""
+    colour: str = "k"
 
     @property
     def coefficients(self) -> dict:
@@ -257,8 +259,8 @@ class Surface:
 #: standard, rear wheels 28 cm pneumatic). The --surface options, the chair files' ``surface`` key, the
 #: studies, their figures and reports read this registry.
 SURFACE_TABLE = {s.name: s for s in (
-    Surface("hard", 0.02, 0.005, "hard floor", "hard smooth floor", "-", "full", "x", 6.0, "Table I"),
-    Surface("carpet", 0.035, 0.015, "carpet", "carpet", "--", "none", "+", 8.0, "Table I"),
+    Surface("hard", 0.02, 0.005, "hard floor", "hard smooth floor", "-", "full", "x", 6.0, "Table I", "tab:blue"),
+    Surface("carpet", 0.035, 0.015, "carpet", "carpet", "--", "none", "+", 8.0, "Table I", "tab:orange"),
 )}
 
 

@@ -82,7 +82,7 @@ def _plant(library: Path, marker: Path) -> None:
 def _run(cache_folder: Path, code: str = "") -> subprocess.CompletedProcess:
     """`backend.compiled(probe)` in a fresh interpreter; prints the class and f(3)."""
     script = SQUARE + textwrap.dedent(f"""
-        from castor_casadi import backend
+        from castor_casadi.compiled import backend
         {code}
         g = backend.compiled(f)
         print(g.class_name(), float(g(3)))
@@ -272,7 +272,7 @@ def test_two_processes_building_at_once(cache_dir, tmp_path):
                PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     script = SQUARE + textwrap.dedent(f"""
         import os, time
-        from castor_casadi import backend
+        from castor_casadi.compiled import backend
         print("ready", flush=True)
         while not os.path.exists({str(go)!r}):
             time.sleep(0.002)

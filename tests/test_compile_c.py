@@ -82,7 +82,7 @@ def test_a_function_compiled_in_segments_computes_the_same_bits(cache_dir, monke
 
 PIPED = textwrap.dedent("""
     import sys
-    from castor_casadi import backend, c_rewrite, compile_c
+    from castor_casadi.compiled import backend, c_rewrite, compile_c
     compile_c.LOG_ABOVE, compile_c.LOG_EVERY = 0.0, 0.25
     backend.compiler = lambda: (sys.argv[1],)
     sys.path.insert(0, sys.argv[2])

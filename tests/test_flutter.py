@@ -338,7 +338,7 @@ def test_documented_flutter_numbers():
     N m s/rad (to 2 %, damping_for's two digits); the mechanism: the sprung mount alone flutters from
     1.846 m/s, the tyre alone never."""
     from castor_casadi.stability.flutter import design_flutter
-    from castor_casadi.stability.report import DOCUMENTED_OPTIMUM
+    from castor_casadi.studies.stability_report import DOCUMENTED_OPTIMUM
     real = lambda chair: st.with_realistic_tyres(st.with_castor_masses(chair))     # noqa: E731
     upright = real(builtin("thesis"))
     d = design_flutter(upright)

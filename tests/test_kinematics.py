@@ -5,7 +5,7 @@ import numpy as np
 
 from castor_casadi.layout import Q
 from castor_casadi.mechanics.frames import angular_velocity
-from castor_casadi.mechanics.kinematics import castor_kinematics
+from castor_casadi.bindings import castor_kinematics
 from castor_casadi.parameters import P_NAMES
 from conftest import random_design
 

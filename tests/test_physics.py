@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from castor_casadi.layout import Q
-from castor_casadi.mechanics.kinematics import castor_kinematics
+from castor_casadi.bindings import castor_kinematics
 from castor_casadi.parameters import P_NAMES, Parameters
 from castor_casadi.steady.thesis import solve_steady
 

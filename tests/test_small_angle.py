@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from castor_casadi.steady import small_angle as sa
-from castor_casadi.mechanics.kinematics import castor_kinematics
+from castor_casadi.bindings import castor_kinematics
 from castor_casadi.parameters import P_NAMES, Parameters
 
 DELTAS = np.array([-2.5, -1.0, -0.3, 0.2, 0.8, 2.8])   # away from a_f1 cos(delta) = L_ex (kappa = inf)

@@ -271,7 +271,7 @@ def test_report_section_numbers():
     """docs/stability.md's results table (REPORT.md's section, with the documented optimum): upright
     stable throughout, the rake's divergence below a critical speed, the optimiser's design unstable at
     0.8 m/s; the prescribed eigenvalue = steady_state's; the swivel stiffness's sign gives the cause."""
-    from castor_casadi.stability import report
+    from castor_casadi.studies import stability_report as report
     rows = {d.name: d for d in report.compare()}
     up, thesis, opt = rows["upright castor (Table II)"], rows["thesis design"], rows["optimiser's design"]
     cant, rake = rows["thesis cant alone"], rows["thesis rake alone"]

@@ -6,7 +6,7 @@ import pytest
 
 from castor_casadi import stability as st
 from castor_casadi.chair import builtin
-from castor_casadi.stability.report import CRITICAL_DECIMALS, SPEED_RANGE
+from castor_casadi.studies.stability_report import CRITICAL_DECIMALS, SPEED_RANGE
 
 SPEEDS = np.linspace(*SPEED_RANGE, 30)                       # the report's sweep
 

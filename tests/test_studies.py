@@ -17,7 +17,7 @@ import pytest
 
 from castor_casadi import studies
 from castor_casadi.cli import main as cli_main
-from castor_casadi.mechanics.kinematics import castor_kinematics
+from castor_casadi.bindings import castor_kinematics
 from castor_casadi.parameters import P_NAMES, Parameters
 from castor_casadi.steady.small_angle import small_angle_steady_state
 from castor_casadi.static import preferred_orientation
@@ -249,7 +249,7 @@ def test_script_runs_coarse(name, tmp_path):
             "all": ["fig7_sim1_hard.png", "fig8_F_t.png", "fig9_sim1.png", "fig10_sim4.png", "fig11_sim5.png",
                     "fig12_sim6.png", "figS_sim7.png"]}.get(name, [])
     assert set(want) <= set(pngs)
-    # study all: the free chair's stability section (castor_casadi.stability.report; coarse: the documented
+    # study all: the free chair's stability section (castor_casadi.studies.stability_report; coarse: the documented
     # optimum), before the wall times
     stability = report.find("## Straight-running stability of the free chair")
     assert (stability >= 0) == (name == "all") and stability < report.find("## Wall times")

@@ -26,8 +26,12 @@ from .components import Body, Castor, ChairError, FixedWheel, Share, Spring
 BUILTINS = ("thesis", "four_wheel", "four_wheel_both", "spring_castor")
 
 
+#: the thesis's recommended cant, rake and bank of the castor (rad): its design, on every built-in chair
+#: with modified castors
+THESIS_CHANGES = {"phi_x": 0.05, "phi_y": 0.1, "sigma": 0.0}
+
+
 def _modified() -> dict:
-    from ..design.summary import THESIS_CHANGES          # the thesis's recommended cant, rake and bank
     return dict(THESIS_CHANGES)
 
 

@@ -5,9 +5,8 @@ import argparse
 import json
 import math
 
-import numpy as np
-
-from ..limits import KAPPA_MAX, check_changes, check_model, integer, number
+from ..limits import check_changes, check_model, number
+from ..limits import parse_curvatures, split_assignment  # noqa: F401 (the commands' parsers)
 from ..parameters import SURFACES, ParameterError, Parameters
 
 
@@ -16,14 +15,6 @@ def add_design_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--surface", choices=sorted(SURFACES), help="floor surface of Table I (default hard)")
     parser.add_argument("--set", metavar="NAME=VALUE", action="append", default=[],
                         help="set any parameter (SI units), e.g. --set phi_x=0.1 --set r_turn=2")
-
-
-def split_assignment(item: str, option: str, form: str, example: str) -> tuple[str, str]:
-    """``NAME=TEXT`` of a repeatable option (--set, --bound) as (NAME, TEXT)."""
-    name, sep, text = item.partition("=")
-    if not sep:
-        raise ParameterError(f"{option} {item!r}: expected {form}, e.g. {option} {example}")
-    return name.strip(), text
 
 
 def parse_assignments(items) -> dict:
@@ -39,31 +30,6 @@ def parse_assignments(items) -> dict:
             raise ParameterError(f"--set {item!r}: {value!r} is not a number (SI units, no unit text, ASCII "
                                  "digits)") from None
     return changes
-
-
-def parse_curvatures(text: str, option: str = "--curvature", max_points: int | None = None,
-                     max_abs: float = KAPPA_MAX) -> np.ndarray:
-    """Curvatures 1/r_turn in 1/m: ``K``, ``K1,K2,...`` or ``START:STOP:N`` (N >= 1), in ASCII digits,
-    all finite and at most ``max_abs`` in magnitude (the model's curvature limit by default); at most
-    ``max_points`` of them (checked before any array is built)."""
-    parts = text.split(":")
-    try:
-        if len(parts) == 3:
-            start, stop, n = number(parts[0], option), number(parts[1], option), integer(parts[2], option)
-            if max_points is not None and n > max_points:
-                raise ParameterError(f"{option} {text!r}: N = {n} points is more than the {max_points} "
-                                     "one run solves; split the range into several runs")
-            if n >= 1 and all(math.isfinite(v) and abs(v) <= max_abs for v in (start, stop)):
-                return np.linspace(start, stop, n)
-        elif len(parts) == 1:
-            values = np.array([number(v, option) for v in text.split(",")])
-            if values.size and np.all(np.isfinite(values)) and np.all(np.abs(values) <= max_abs):
-                return values
-    except ParameterError as exc:
-        if "points is more than" in str(exc):
-            raise
-    raise ParameterError(f"{option} {text!r}: expected K, K1,K2,... or START:STOP:N (N >= 1), in 1/m, each "
-                         f"finite within [-{max_abs:g}, {max_abs:g}] 1/m (ASCII digits)")
 
 
 def design_from_args(args) -> Parameters:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..chair.builtins import THESIS_CHANGES
 from ..parameters import P_NAMES, Parameters
 
 #: A castor's geometry a designer builds (rad, m), the decision variables of the buildable-geometry block.
@@ -27,7 +28,6 @@ GEOMETRY = ("phi_x", "phi_y", "sigma", "L_ex", "L_ey", "L_df")
 #: The reference castor: upright, no lateral trail; the reference chair is pushed from behind (b_P = 0).
 UPRIGHT = {"phi_x": 0.0, "phi_y": 0.0, "sigma": 0.0, "L_ey": 0.0}
 #: The thesis's design (Section IV: cant 0.05 rad, rake 0.1 rad, no bank) on the castor of Table II.
-THESIS_CHANGES = {"phi_x": 0.05, "phi_y": 0.1, "sigma": 0.0}
 THESIS_CASTOR = ("L_ex", "L_ey", "L_df")
 
 

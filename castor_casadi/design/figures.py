@@ -1,7 +1,7 @@
 """Figures of the design report (DESIGN.md), from a `DesignSummary`; docs/design_report.md explains each.
 
 - ``castor_drawing``: every modified castor in front, side and top views (one row each), to scale, from the
-  model's kinematics (`kinematics.castor_kinematics` as a CasADi Function of (q, p), on the castor's view:
+  model's kinematics (`bindings.castor_kinematics` as a CasADi Function of (q, p), on the castor's view:
   design/chairs.py) at the chair's straight-line steady swivel angle:
   swivel axis through D with its cant and rake, stem D -> F, fork F -> A, the wheel (its circle projected),
   contact point C, the swivel axis's ground point, mechanical and lateral trail, angles annotated;
@@ -28,9 +28,10 @@ import casadi as ca
 import numpy as np
 
 from ..layout import Q
-from ..mechanics.kinematics import castor_kinematics
+from ..bindings import castor_kinematics
 from ..output import save_figure
 from ..parameters import N_P, P_NAMES, SURFACES, Parameters
+from ..parameters import surface as surface_of
 from . import steady
 from .chairs import as_chair, castor_parameters, modified_castors, with_load
 from .summary import DesignSummary, band
@@ -48,7 +49,13 @@ FORMATS = ("png", "svg", "pdf")
 CURVE_POINTS = 81
 STYLE = {"design": dict(color="#1b6ca8", lw=2.0), "reference": dict(color="0.35", lw=1.5, ls="--"),
          "thesis": dict(color="#d1495b", lw=1.5, ls="-.")}
-FLOOR_STYLE = {"hard": dict(marker=None), "carpet": dict(marker="o", ms=3, markevery=8, fillstyle="none")}
+
+
+def floor_style(name: str) -> dict:
+    """How a floor's curve is marked beside the chair's colour and line style: the marker and fill of its
+    record (parameters.SURFACE_TABLE), every 8th point."""
+    s = surface_of(name)
+    return dict(marker=s.marker, ms=s.marker_size, markevery=8, fillstyle=s.fillstyle)
 
 
 def _figure(w, h):
@@ -226,8 +233,8 @@ def moment_curves(summary: DesignSummary, data: dict | None = None):
             if bad.any():
                 ax.plot(o["kappa"][bad], o["M_P"][bad], "x", color="k", ms=5)
         ax.axhline(0, color="k", lw=0.7)
-        ax.set_title(f"{surface} floor (turning effort {summary.turning_effort.get(surface, math.nan):.2f}x the "
-                     "reference)")
+        effort = summary.turning_effort.get(surface, math.nan)
+        ax.set_title(f"{surface_of(surface).label} (turning effort {effort:.2f}x the reference)")
         ax.set_xlabel("curvature 1/r_turn [1/m] (> 0: right turn)")
         ax.grid(True, alpha=0.3)
     axes[0].set_ylabel("free moment M_P [N m]")
@@ -236,7 +243,7 @@ def moment_curves(summary: DesignSummary, data: dict | None = None):
 
 
 def push_lines(summary: DesignSummary, data: dict | None = None):
-    from ..studies.figures import b_P_with_gaps
+    from ..output import b_P_with_gaps
     data = curves(summary) if data is None else data
     k = band(summary.curvature_band, CURVE_POINTS)
     fig = _figure(8.0, 5.0)
@@ -246,7 +253,7 @@ def push_lines(summary: DesignSummary, data: dict | None = None):
         for surface in SURFACES:
             o = data[(chair, surface)]
             x, y = b_P_with_gaps(o["kappa"], o["b_P"], o["F_P"])
-            ax.plot(x, y, label=f"{chair}, {surface}", **(STYLE[chair] | FLOOR_STYLE[surface]))
+            ax.plot(x, y, label=f"{chair}, {surface_of(surface).label}", **(STYLE[chair] | floor_style(surface)))
     from .free import wheel_b
     for P_f in summary.P_f_range:                       # how the zero-moment position moves with the load
         o = steady.sweep(with_load(summary.chair.on("hard"), P_f), kappa=k, branch="any", swivel=summary.swivel)
@@ -375,8 +382,6 @@ def caption(stem: str) -> str:
 # --- the straight-line problems' figure -----------------------------------------------------------------
 PLOT_CURVATURES = np.linspace(-1.0, 1.0, 401)
 GREEK = {"phi_x": r"$\phi_x$", "phi_y": r"$\phi_y$", "sigma": r"$\sigma$"}
-FLOOR_COLOURS = {"hard": "tab:blue", "carpet": "tab:orange"}
-FLOOR_LINES = {"hard": "-", "carpet": "--"}                # distinguishable in greyscale too
 
 
 def _push_for(res, surface):
@@ -421,9 +426,10 @@ def optimum_figure(res):
             except RuntimeError as exc:
                 ax_m.text(0.02, 0.9, f"{sf}: {exc}"[:80], transform=ax_m.transAxes, fontsize=7)
                 continue
-            ax_m.plot(PLOT_CURVATURES, M_P, color=FLOOR_COLOURS[sf], ls=FLOOR_LINES[sf],
+            ax_m.plot(PLOT_CURVATURES, M_P, color=surface_of(sf).colour, ls=surface_of(sf).linestyle,
                       label=f"{sf}, pushed at $b_P$ = {b_P:.3f} m")
-            ax_b.plot(PLOT_CURVATURES, b, color=FLOOR_COLOURS[sf], ls=FLOOR_LINES[sf], label=f"{sf}")
+            ax_b.plot(PLOT_CURVATURES, b, color=surface_of(sf).colour, ls=surface_of(sf).linestyle,
+                      label=surface_of(sf).label)
         ax_b.axhline(b_r1, color="red", lw=1.2, label=f"$b_{{r1}}$ = {b_r1:g} m")
         if col == 0 and res.problem["push"] != "fixed":
             ax_b.axhline(res.bar_length, color="grey", ls="--", lw=1, label=f"bar length {res.bar_length:.3f} m")

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..parameters import surface as surface_of
 from .figures import STYLE, _figure, _inches
 
 FIGURES = {"hands_off": "Hands-off stability: the largest real part of the free chair's eigenvalues over speed "
                         "(realistic castor masses)",
            "stability_front": "Trade-off front: turning effort against the lowest hands-off-stable speed"}
-FLOOR_LINE = {"hard": "-", "carpet": "--"}
 
 
 def hands_off(summary):
@@ -26,7 +26,7 @@ def hands_off(summary):
     for who, floors in (("design", st["floors"]), ("reference", st["reference"]["floors"])):
         for sf, fs in floors.items():
             style = dict(STYLE[who])
-            style["ls"] = FLOOR_LINE.get(sf, "-") if who == "design" else ":"
+            style["ls"] = surface_of(sf).linestyle if who == "design" else ":"
             ax.plot(fs["speeds"], fs["growth"], label=f"{who}, {sf}", **style)
             for c in fs["critical_speeds"]:
                 ax.plot(c["speed"], 0.0, "o", color=style["color"], ms=6)

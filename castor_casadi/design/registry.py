@@ -107,7 +107,7 @@ def names(text: str) -> tuple:
 
 
 def numbers(text: str) -> tuple:
-    from ..commands.common import parse_curvatures
+    from ..limits import parse_curvatures
     return tuple(float(v) for v in parse_curvatures(text, "a list"))
 
 
@@ -158,7 +158,7 @@ def reference(text):
 
 def bounds(items) -> dict:
     """--bound NAME=LO:HI (repeated) -> {NAME: (LO, HI)}."""
-    from ..commands.common import split_assignment
+    from ..limits import split_assignment
     out = {}
     for item in items:
         name, rng = split_assignment(item, "--bound", "NAME=LO:HI", "phi_x=-0.1:0.1")

@@ -14,10 +14,14 @@ import numpy as np
 from bokeh.models import ColumnDataSource, HoverTool, Label, Span, Title
 from bokeh.plotting import figure
 
+from ..parameters import surface as surface_of
 from .library import SURFACES
 
 DESIGN, REFERENCE, ACCENT = "#1b6ca8", "#6b6b6b", "#d1495b"
-FLOOR_DASH = {"hard": "solid", "carpet": "dashed"}
+#: a floor's line style (its parameters.SURFACE_TABLE record, matplotlib's) as Bokeh's line dash
+DASH = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dashdot"}
+
+
 TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 #: |b_P| beyond which the push line is not drawn (the asymptotes of Eq. 22 where F_P = 0), m
 B_P_LIMIT = 3.0
@@ -25,6 +29,10 @@ B_P_LIMIT = 3.0
 VIEWS = {"front": ("b2, right", "height above D"), "top": ("b2, right", "b1, forward"),
          "side": ("b1, forward", "height above D")}
 
+
+def _dash(surface: str) -> str:
+    """Bokeh's line dash of a floor's curves (its record's line style)."""
+    return DASH[surface_of(surface).linestyle]
 
 def _source(key, /, **columns):
     return ColumnDataSource({k: list(v) for k, v in columns.items()}, name=key)
@@ -49,8 +57,8 @@ def _note(f):
 
 
 def _gaps(x, y, F_P):
-    """The push line with its asymptotes as gaps (castor_casadi.studies.figures.b_P_with_gaps)."""
-    from ..studies.figures import b_P_with_gaps
+    """The push line with its asymptotes as gaps (castor_casadi.output.b_P_with_gaps)."""
+    from ..output import b_P_with_gaps
     return b_P_with_gaps(np.asarray(x), np.asarray(y), np.asarray(F_P), limit=B_P_LIMIT)
 
 
@@ -115,7 +123,7 @@ class Plots:
             for who, color in (("reference", REFERENCE), ("design", DESIGN)):
                 src = self._add(f"M_P.{surface}.{who}", kappa=[], M_P=[], F_P=[], b_P=[], stable=[])
                 label = f"{who}, {surface}"
-                renderers.append(f.line("kappa", "M_P", source=src, line_color=color, line_dash=FLOOR_DASH[surface],
+                renderers.append(f.line("kappa", "M_P", source=src, line_color=color, line_dash=_dash(surface),
                                         line_width=2, name=label))
                 f.scatter("kappa", "M_P", source=src, color=color, size=2)       # a single point shows too
             bad = self._add(f"M_P.{surface}.unstable", kappa=[], M_P=[])
@@ -134,7 +142,7 @@ class Plots:
         renderers = []
         for surface in SURFACES:
             src = self._add(f"b_P.{surface}", kappa=[], b_P=[])
-            renderers.append(f.line("kappa", "b_P", source=src, line_color=DESIGN, line_dash=FLOOR_DASH[surface],
+            renderers.append(f.line("kappa", "b_P", source=src, line_color=DESIGN, line_dash=_dash(surface),
                                     line_width=2, name=f"{surface} floor"))
             f.scatter("kappa", "b_P", source=src, color=DESIGN, size=2)
         chosen = self._add("b_P.chosen", kappa=[], b_P=[])

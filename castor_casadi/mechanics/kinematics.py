@@ -2,9 +2,10 @@
 
 The formulas live in the components (castor_casadi.mechanics.components: chair_body, castor); this module
 keeps the thesis-shaped view of them: `Kinematics`, the points, triads and velocities of one castor of an
-assembled chair (`kinematics_of`), and `castor_kinematics`, those of the thesis chair for given q, qd and
-parameters. The coordinates' names and units are the layout's (castor_casadi.layout.Q), the rotations
-castor_casadi.mechanics.frames', the contact point castor_casadi.mechanics.wheel's.
+assembled chair (`kinematics_of`); those of the thesis chair for given q, qd and parameters are
+`castor_casadi.bindings.castor_kinematics`. The coordinates' names and units are the layout's
+(castor_casadi.layout.Q), the rotations castor_casadi.mechanics.frames', the contact point
+castor_casadi.mechanics.wheel's.
 
 Conventions (docs/conventions.md): inertial triad N with z down; n is the ground normal pointing up;
 rotation matrices ``R_XY`` map components in triad Y to components in triad X (``^X R_Y``).
@@ -23,7 +24,7 @@ import casadi as ca
 
 from . import system
 
-__all__ = ["Kinematics", "kinematics_of", "castor_kinematics"]
+__all__ = ["Kinematics", "kinematics_of"]
 
 
 @dataclass(frozen=True)
@@ -71,11 +72,3 @@ def kinematics_of(system, castor: str) -> Kinematics:
         r_C=c["r_C"], r_T=c["r_T"], n=c["n"], s=c["s"], l=c["l"], t=c["t"], d3=c["d3"], b1=body["b1"],
         b2=body["b2"], b3=body["b3"], omega_B=body["omega_B"], omega_F=c["omega_F"], omega_W=c["omega_W"],
         v_contact_material=c["v_material"])
-
-
-def castor_kinematics(q, qd, P) -> Kinematics:
-    """Appendix A for coordinates q, rates qd and parameters P (a mapping from thesis name to SX), by the
-    thesis chair's components (castor_casadi.bindings.ThesisBinding)."""
-    from ..bindings import ThesisBinding
-    chair_and_castor = ThesisBinding().components(P, "free", "exact")[:2]
-    return kinematics_of(system.System(chair_and_castor, q, qd, name="thesis"), "f1")

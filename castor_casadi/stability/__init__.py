@@ -9,13 +9,13 @@
 - flutter.py: the castors' oscillatory swivel modes, flutter speeds and flutter chart (issue 20);
   closed_form.py: the relaxing-tyre castor and the sprung pivot in closed form (the benchmarks);
   tyres.py: realistic tyres, mounts, fork offset and bearing damping;
-- files.py: CSV and figure of a run; report.py: the REPORT.md section comparing designs.
+- files.py: CSV and figure of a run (the REPORT.md section comparing designs is castor_casadi.studies.stability_report).
 """
 from .linear import (CAREGIVERS, FRAMES, ChairLinearisation, CompliantCastor, OperatingPoint, body_frame,
                      compliant_steady, linearisation)
 from .masses import castor_masses, with_castor_masses
 from .modes import KINDS, MODE_KEYS, Mode, classify
-from . import closed_form, files, flutter, report, tyres
+from . import closed_form, files, flutter, tyres
 from .tyres import with_realistic_tyres
 from .sweeps import PARAMETERS, CriticalSpeed, Sweep, critical_speeds, modes_at, sweep
 

@@ -179,7 +179,7 @@ def _run_study(name, out: Path, coarse, base, progress, workers, figures, format
             if name == "all":       # the free chair's stability of the designs (docs/stability.md), computed
                 with _timed(timings, "free chair's stability (castor_casadi.stability"     # while the figure
                             + (")" if coarse else ", the optimiser run)")):              # workers draw
-                    from ..stability.report import report_lines
+                    from .stability_report import report_lines
                     sections = report_lines(optimise=not coarse)   # coarse: the documented optimum
             drawn = queue.wait()
             if workers:

@@ -15,6 +15,7 @@ from ..layout import steady_unit
 from ..output import save_figure
 from ..parameters import surface as surface_of
 from ..parameters import surface_names, unit
+from ..output import b_P_with_gaps
 from .protocol import B_P_LIMIT, FIGURE_CANT, SYMBOL, StudyResult, _Work, line_values
 
 
@@ -87,15 +88,6 @@ def _axis_label(name: str) -> str:
 QUANTITY = {k: f"{label} [{steady_unit(k)}]" for k, label in (
     ("F_t", r"lateral castor force $F_t$"), ("M_minus_P", r"moment $M'_{-P}$"), ("F_P", r"push force $F_P$"),
     ("b_P", r"push location $b_P = M'_{-P}/F_P$"))}           # units from castor_casadi.layout
-
-
-def b_P_with_gaps(x, b_P, F_P, limit=B_P_LIMIT):
-    """x and b_P for plotting with the asymptotes of Eq. 22 as gaps: points with |b_P| > limit are
-    masked and a NaN is inserted wherever F_P changes sign between neighbours (no vertical lines)."""
-    x = np.asarray(x, float)
-    y = np.where(np.abs(b_P) <= limit, b_P, np.nan)
-    cross = np.flatnonzero(np.sign(F_P[:-1]) != np.sign(F_P[1:])) + 1
-    return np.insert(x, cross, np.nan), np.insert(y, cross, np.nan)
 
 
 def _markevery(n: int, i: int = 0, lines: int = 1):

@@ -33,13 +33,13 @@ from ..layout import OUT, QD, STEADY_DERIVED
 from ..parameters import Parameters, surface as surface_of, surface_names, unit
 from ..progress import Progress
 from ..steady.small_angle import push_force_straight, small_angle_steady_state
+from ..output import B_P_LIMIT  # noqa: F401 (m; b_P beyond it is not drawn: the asymptotes are gaps)
 from ..static import preferred_orientation
 from ..steady.thesis import solve_steady, sweep
 
 CANTS = (0.0, 0.1)              # Section V-A: sims 2-6 are run for both
 FIGURE_CANT = 0.1               # Section VI-B: Figs. 8b-f and 10-12 are for phi_x = 0.1 rad
 STRAIGHT_R_TURN = 1e9           # m; the multibody runs' straight line (Parameters needs a finite r_turn)
-B_P_LIMIT = 3.0                 # m; b_P beyond this is not drawn (the asymptotes become gaps)
 DELTA_DOT_TOL = 0.01            # rad/s, Section V-A
 DEFAULT_OUT = Path("castor_out") / "study"
 

@@ -281,7 +281,7 @@ def _figure_order(name: str):
 
 
 def write_report(path, name, h, base, timings, figures, csvs, results, coarse, compiled=0, sections=()) -> Path:
-    """REPORT.md; ``sections``: further markdown lines (e.g. castor_casadi.stability.report), before the
+    """REPORT.md; ``sections``: further markdown lines (e.g. castor_casadi.studies.stability_report), before the
     wall times."""
     rows = _headline_rows(h, base)
     notes = _explanations(h, base)

@@ -5,7 +5,7 @@ so D's level is its z:
 
     h(delta_j) = z_top(delta_j) - z_D >= wheel_clearance   at the sampled swivel angles delta_j.
 
-The highest point comes from the model's kinematics (`mechanics.kinematics.castor_kinematics`): it is the tyre's
+The highest point comes from the model's kinematics (`bindings.castor_kinematics`): it is the tyre's
 lowest point (`mechanics.wheel.contact_point`) seen from above, n -> -n and l -> -l, i.e. the wheel centre r_A
 plus (r_w - r_c) along the wheel plane's most-upward unit vector and r_c up (a torus tyre's crown; r_c = 0:
 the thesis's disc, whose top is r_w from A). The castor's own frame: its castor view (design/chairs.py).
@@ -32,7 +32,7 @@ FLAG_TOL = 1e-4
 def wheel_top_function() -> ca.Function:
     """(q, p) -> r_top, the highest point of the castor tyre, and r_D (N components, m)."""
     from ...layout import Q
-    from ...mechanics.kinematics import castor_kinematics   # the symbolic model: only when built
+    from ...bindings import castor_kinematics   # the symbolic model: only when built
     from ...mechanics.wheel import contact_point
     q, qd, p = ca.SX.sym("q", len(Q)), ca.SX.sym("qd", len(Q)), ca.SX.sym("p", N_P)
     P = {n: p[i] for i, n in enumerate(P_NAMES)}

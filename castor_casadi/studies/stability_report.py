@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .masses import FORK_MASS, WHEEL_MASS, with_castor_masses
-from .sweeps import critical_speeds, modes_at, sweep
+from ..stability.masses import FORK_MASS, WHEEL_MASS, with_castor_masses
+from ..stability.sweeps import critical_speeds, modes_at, sweep
 
 #: the optimiser's default design as docs/optimiser.md tabulates it (4 digits), for a run without IPOPT
 DOCUMENTED_OPTIMUM = dict(phi_x=0.09917, phi_y=0.05090, sigma=-0.04462, L_ex=0.01951, L_ey=0.05, L_df=0.1129)
@@ -117,8 +117,8 @@ def flutter_lines(optimum: dict | None = None) -> list[str]:
     tyres (stability.tyres) on a test rig (the chair held on its path), over SPEED_RANGE, and the swivel
     damping that keeps each from fluttering up to 3 m/s (stability.flutter.design_flutter)."""
     from ..chair import builtin
-    from .flutter import design_flutter
-    from .tyres import with_realistic_tyres
+    from ..stability.flutter import design_flutter
+    from ..stability.tyres import with_realistic_tyres
     rows = []
     for name, changes in (("upright castor (Table II)", {}),
                           ("optimiser's design", dict(DOCUMENTED_OPTIMUM if optimum is None else optimum))):

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from .layout import LAMBDA, QD, Q, Layout
 from .mechanics.components import CASTOR_KEYS, Axle, Caregiver, Castor, ChairBody
-from .mechanics.components.castor import NOT_IN_THESIS, RIGID
+from .chair.components import NOT_IN_THESIS, RIGID
 from .mechanics.components.chair_body import LOAD_MODES
 from .mechanics.components.support import SUPPORTS
 from .mechanics.floor import FLOOR_KEYS, LEVEL

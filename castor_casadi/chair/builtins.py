@@ -23,9 +23,6 @@ from ..parameters import Parameters
 from .chair import Chair
 from .components import Body, Castor, ChairError, FixedWheel, Share, Spring
 
-BUILTINS = ("thesis", "four_wheel", "four_wheel_both", "spring_castor")
-
-
 #: the thesis's recommended cant, rake and bank of the castor (rad): its design, on every built-in chair
 #: with modified castors
 THESIS_CHANGES = {"phi_x": 0.05, "phi_y": 0.1, "sigma": 0.0}
@@ -58,13 +55,16 @@ def _spring_castor() -> Chair:
     return Chair("spring_castor", body, castors, wheels, "springs", thesis.environment, thesis.use)
 
 
+#: the built-in chairs by name, each with the function that builds it: a new built-in chair is one function
+#: and one row (BUILTINS, the --chair choices and docs/chairs.md's table follow)
+BUILDERS = {"thesis": _thesis, "four_wheel": lambda: _four_wheel("four_wheel", False),
+            "four_wheel_both": lambda: _four_wheel("four_wheel_both", True), "spring_castor": _spring_castor}
+BUILTINS = tuple(BUILDERS)
+
+
 def builtin(name: str) -> Chair:
     """A built-in chair by name (BUILTINS)."""
-    if name == "thesis":
-        return _thesis()
-    if name in ("four_wheel", "four_wheel_both"):
-        return _four_wheel(name, name == "four_wheel_both")
-    if name == "spring_castor":
-        return _spring_castor()
+    if name in BUILDERS:
+        return BUILDERS[name]()
     raise ChairError(f"chair = {name!r} is not a built-in chair; allowed: {', '.join(BUILTINS)} or a chair "
                      "file FILE.toml")

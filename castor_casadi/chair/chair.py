@@ -19,10 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..layout import Layout
-from ..mechanics.components.castor import RIGID, Compliance
 from ..parameters import FIELD_NAMES, P_LAYOUT, Parameters, as_number
-from .components import (Body, Castor, ChairError, Environment, FixedWheel, Rigid, Share, Spring, Use,
-                         field_entry, number_fields, position, support_values)
+from .components import (RIGID, Body, Castor, ChairError, Compliance, Environment, FixedWheel, Rigid, Share,
+                         Spring, Use, field_entry, number_fields, position, support_values)
 from .statics import contact_position, rest_loads_of, support_rows
 
 LOAD_MODES = ("shares", "springs")
@@ -51,7 +50,7 @@ THESIS_FIELDS = tuple(n for n in PLAIN if n in FIELD_NAMES)
 class ChairStructure:
     """What the symbolic model of a chair depends on (hashable; models are cached by it): the load mode,
     the castors' and fixed wheels' names in order, the names of rigid supports (springs mode) and the
-    castors that have compliances, (name, mechanics Compliance) pairs (issue 20: tyres that slip, sprung
+    castors that have compliances, (name, Compliance) pairs (issue 20: tyres that slip, sprung
     mounts, a fork's offset centre of mass; none for the thesis's castors) and the floor, "level" or
     "inclined" (the entries grade and cross_slope in p, gravity's terms along the floor in the model)."""
     load_mode: str
@@ -70,7 +69,7 @@ class ChairStructure:
         return _p_layout(self)
 
     def compliance(self, castor: str) -> Compliance:
-        """The compliances of castor ``castor`` (mechanics.components.castor.RIGID: none)."""
+        """The compliances of castor ``castor`` (components.RIGID: none)."""
         return dict(self.compliant).get(castor, RIGID)
 
     def __repr__(self) -> str:

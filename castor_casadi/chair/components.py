@@ -15,8 +15,53 @@ from dataclasses import MISSING, dataclass, field
 from typing import ClassVar
 
 from ..layout import Entry
-from ..mechanics.components.castor import COMPLIANCE_DEFAULTS, NOT_IN_THESIS, Compliance
 from ..parameters import P_LAYOUT, SURFACE_TABLE, ParameterError, check_value, metadata
+
+#: castor parameters the thesis does not have, with the value its chair has (the thesis binding's constants)
+NOT_IN_THESIS = {"c_delta": 0.0}
+#: tyre models: "rolling" (no lateral slip, Eq. 41), "slipping" (F_t = -C_alpha sin(alpha), sigma_r = 0),
+#: "relaxing" (sigma_r dF_t/dt + |v_C| F_t = -C_alpha v_C . t, F_t a state)
+TYRES = ("rolling", "slipping", "relaxing")
+MOUNTS = ("rigid", "sprung")
+#: the compliances' parameters (issue 20; not in the thesis) and the values that mean "absent"
+COMPLIANCE_DEFAULTS = {"C_alpha": math.inf, "sigma_r": 0.0, "k_lat": math.inf, "c_lat": 0.0, "a_fc": 0.0}
+
+
+@dataclass(frozen=True)
+class Compliance:
+    """Which compliances a castor has (its model's structure): the tyre model (TYRES), the mount ("rigid"
+    or "sprung": a lateral spring k_lat and damper c_lat at D) and whether the fork's centre of mass is
+    a_fc behind the swivel axis (``fork_offset``). The default is the thesis's castor, bit for bit."""
+    tyre: str = "rolling"
+    mount: str = "rigid"
+    fork_offset: bool = False
+
+    def __post_init__(self):
+        for name, value, allowed in (("tyre", self.tyre, TYRES), ("mount", self.mount, MOUNTS)):
+            if value not in allowed:
+                raise ValueError(f"{name} = {value!r}; allowed: {', '.join(allowed)}")
+
+    @classmethod
+    def of(cls, C_alpha=math.inf, sigma_r=0.0, k_lat=math.inf, a_fc=0.0, **_) -> "Compliance":
+        """The compliances of parameter values: a finite C_alpha slips (relaxing when sigma_r > 0), a
+        finite k_lat is a sprung mount, a_fc != 0 offsets the fork's centre of mass."""
+        tyre = "rolling" if C_alpha == math.inf else "relaxing" if sigma_r > 0 else "slipping"
+        return cls(tyre, "rigid" if k_lat == math.inf else "sprung", a_fc != 0)
+
+    @property
+    def keys(self) -> tuple:
+        """The castor parameters these compliances add to its p (in this order)."""
+        return ({"rolling": (), "slipping": ("C_alpha",), "relaxing": ("C_alpha", "sigma_r")}[self.tyre]
+                + (("k_lat", "c_lat") if self.mount == "sprung" else ()) + (("a_fc",) if self.fork_offset else ()))
+
+    @property
+    def rigid(self) -> bool:
+        """True for the thesis's castor (no compliance, no fork offset)."""
+        return self == Compliance()
+
+
+RIGID = Compliance()
+
 
 INF = math.inf
 

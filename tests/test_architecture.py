@@ -43,6 +43,11 @@ COMMAND_LINE = ("commands", "cli", "__main__")
 MODULE_LEVEL_ONLY_IN = {"matplotlib": (), "bokeh": ("explore",), "panel": ("explore",), "sympy": ("bench",)}
 #: at most this many modules directly in castor_casadi/ (counting __init__.py and __main__.py)
 MAX_TOP_LEVEL = 20
+#: the imports up a layer that docs/architecture.md names as known exceptions: (module, room) -> why
+KNOWN_UPWARD = {
+    ("castor_casadi.steady.compliant", "stability"): "the compliant castors' steady state is refined on "
+    "stability.linear's constraint-mode model and linearisation (inside the functions that need them)",
+}
 
 
 def module_name(path: Path) -> str:
@@ -89,7 +94,7 @@ def violations(name: str, source: str, is_package: bool = False) -> list[str]:
                 continue                                  # the package's own names (__version__) or the room's
             if dst not in LAYER:
                 out.append(f"{where}: room {dst!r} is in no layer (add it to docs/architecture.md and LAYERS)")
-            elif src in LAYER and LAYER[dst] > LAYER[src]:
+            elif src in LAYER and LAYER[dst] > LAYER[src] and (name, dst) not in KNOWN_UPWARD:
                 out.append(f"{where}: layer {LAYER[dst]:g} ({dst}) above layer {LAYER[src]:g} ({src})")
             if dst in COMMAND_LINE and src not in TOP:
                 out.append(f"{where}: the library never imports the command line")
@@ -129,6 +134,14 @@ def test_imports_follow_the_rules():
     for path in package_modules():
         found += violations(module_name(path), path.read_text(), path.name == "__init__.py")
     assert found == [], "\n".join(found)
+
+
+def test_every_known_exception_is_still_needed_and_documented():
+    doc = (ROOT / "docs" / "architecture.md").read_text()
+    for (name, dst), why in KNOWN_UPWARD.items():
+        path = PACKAGE.joinpath(*name.split(".")[1:]).with_suffix(".py")
+        assert any(room(target) == dst for target, _, _ in imports(name, path.read_text())), (name, dst, why)
+        assert f"`{name.removeprefix('castor_casadi.')}`" in doc, f"docs/architecture.md does not name {name}"
 
 
 def test_a_castor_property_is_declared_once():

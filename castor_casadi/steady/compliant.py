@@ -32,7 +32,7 @@ import functools
 import casadi as ca
 import numpy as np
 
-from ..steady_checks import FLAGS, warning_texts
+from .checks import FLAGS, warning_texts
 from . import flags as plausibility
 from .equations import CHAIR_RATES, COMPLIANT_KEYS
 from .results import chair_warnings
@@ -115,7 +115,7 @@ def state(t, rigid, chair=None):
     """The compliant steady state of target ``t`` (``t.source``, or ``chair`` where a sweep varies its
     parameters) from the rigid castors' verified state ``rigid`` (steady.ChairSteadyState) at its kappa and
     v_wc; a ChairSteadyState with every output the compliant state's (see the module docstring)."""
-    from ..linearise import LinearisationError
+    from ..stability.linearise import LinearisationError
     from .solve import SteadyStateError
     chair = t.source if chair is None else chair
     lin = _linearisation(chair.structure)

@@ -48,36 +48,45 @@ def is_stdout(path) -> bool:
     return isinstance(path, str) and path == STDOUT
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether process `pid` exists (a zombie counts as gone: it runs no code; another user's live process,
+    or a pid this process may not signal, counts as alive: its files are kept)."""
     if pid <= 0:
-        return True                       # not a pid we may signal: keep the file
+        return True
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:               # another user's live process
+    except PermissionError:                          # someone else's live process
         return True
-    return True
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as fh:   # Linux: "PID (NAME) STATE ..."
+            return fh.read().rpartition(b")")[2].split()[0] != b"Z"
+    except (OSError, IndexError):
+        return True
 
 
-def remove_stale_temporaries(folder) -> list[Path]:
-    """Remove the temporary files of `open_output` in ``folder`` whose writer process is gone."""
+def remove_dead_temporaries(folder, pattern: re.Pattern = TMP_PATTERN) -> list[Path]:
+    """Remove the temporaries in ``folder`` whose names match ``pattern`` (group 1: the writer's pid) and
+    whose writer process is gone (files and folders: a killed compile's build folder too); those of live
+    processes, this one included, are kept. Returns the paths removed."""
     removed = []
     try:
         entries = list(os.scandir(folder))
     except OSError:
         return removed
     for entry in entries:
-        m = TMP_PATTERN.match(entry.name)
-        if m and int(m.group(1)) != os.getpid() and not _alive(int(m.group(1))):
-            try:
-                if entry.is_dir(follow_symlinks=False):
-                    shutil.rmtree(entry.path)
-                else:
-                    os.unlink(entry.path)
-                removed.append(Path(entry.path))
-            except OSError:
-                pass
+        m = pattern.match(entry.name)
+        if not m or int(m.group(1)) == os.getpid() or process_alive(int(m.group(1))):
+            continue
+        try:
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path)
+            else:
+                os.unlink(entry.path)
+            removed.append(Path(entry.path))
+        except OSError:
+            pass
     return removed
 
 
@@ -155,7 +164,7 @@ def open_output(path, binary: bool = False):
         return
     folder = make_folder(target.parent)
     if folder not in _cleaned:
-        remove_stale_temporaries(folder)
+        remove_dead_temporaries(folder)
         _cleaned.add(folder)
     tmp = _temporary_name(target)
     try:
@@ -192,7 +201,7 @@ def staged_folder(folder):
     if folder.exists() and not folder.is_dir():
         raise NotADirectoryError(errno.ENOTDIR, "not a folder (a file is in the way)", str(folder))
     parent = make_folder(folder.absolute().parent)
-    remove_stale_temporaries(parent)
+    remove_dead_temporaries(parent)
     stage = _temporary_name(folder.absolute())
     stage.mkdir()
     _stages[stage.resolve()] = folder.absolute()

@@ -168,44 +168,10 @@ _swept: set = set()
 
 
 def remove_dead_temporaries(folder: Path) -> list:
-    """Remove the temporaries (TEMPORARY) in `folder` whose process is gone, e.g. a killed compile's 14 MB
-    build folder; those of live processes (this one too) are kept. Returns the paths removed."""
-    import shutil
-    removed = []
-    try:
-        entries = list(os.scandir(folder))
-    except OSError:
-        return removed
-    for entry in entries:
-        m = TEMPORARY.match(entry.name)
-        if not m or int(m.group(1)) == os.getpid() or process_alive(int(m.group(1))):
-            continue
-        try:
-            if entry.is_dir(follow_symlinks=False):
-                shutil.rmtree(entry.path)
-            else:
-                os.unlink(entry.path)
-            removed.append(Path(entry.path))
-        except OSError:
-            pass
-    return removed
-
-
-def process_alive(pid: int) -> bool:
-    """Whether process `pid` exists (a zombie counts as gone: it runs no code)."""
-    if pid <= 0:
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:                          # someone else's live process
-        return True
-    try:
-        with open(f"/proc/{pid}/stat", "rb") as fh:   # Linux: "PID (NAME) STATE ..."
-            return fh.read().rpartition(b")")[2].split()[0] != b"Z"
-    except (OSError, IndexError):
-        return True
+    """Remove the cache's temporaries (TEMPORARY) in `folder` whose process is gone, e.g. a killed
+    compile's 14 MB build folder (`io.remove_dead_temporaries`). Returns the paths removed."""
+    from ..io import remove_dead_temporaries as remove        # not at import: a steady point needs no io
+    return remove(folder, TEMPORARY)
 
 
 def record_path(library: Path) -> Path:

@@ -46,8 +46,9 @@ from pathlib import Path
 import casadi as ca
 
 from ..compiled import backend
-from ..compiled.cache import (UnsafeCache, load_verified, private_dir, process_alive, read_checked,
-                              remove_dead_temporaries, verified, write_private)
+from ..compiled.cache import (UnsafeCache, load_verified, private_dir, read_checked, remove_dead_temporaries,
+                              verified, write_private)
+from ..io import process_alive
 from ..compiled.function_cache import model_version
 
 #: the Functions of ``nlpsol``'s library form (the oracle and what nlpsol derives from it)

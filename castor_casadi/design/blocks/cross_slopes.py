@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import steady
 from ..problem import Block
-from .steady_states import DELTA_MAX
+from .steady_states import floor_pairs, straight_state_bounds
 
 ROWS = ("f_rf", "f_rr", "cross_slope")
 
@@ -68,22 +68,13 @@ class CrossSlopes(Block):
 
     def numbers(self, num, req):
         lo, hi = req.limits["cross_slopes"]
-        data = []
-        for sf in self.surfaces:
-            env = req.chair.environment.on(sf)
-            data += [[env.f_rf, env.f_rr, lo], [env.f_rf, env.f_rr, hi]]
-        num.par("cs_scenario", np.array(data).ravel())
+        num.par("cs_scenario", floor_pairs(req.chair, self.surfaces, lo, hi).ravel())
         names = [n.split("[")[0] for n in num.prob.x_names[num.prob.xslice["cs_w"]]]
         names = names[:len(names) // self.n]
         scale = steady.scale(req.chair, names)
         num.par("cs_w_scale", scale)
         num.par("cs_ref", req.limits["cross_slopes_ref"])
-        lo_w, hi_w = np.full((self.n, scale.size), -np.inf), np.full((self.n, scale.size), np.inf)
-        for j, name in enumerate(names):
-            if name.endswith(".delta"):
-                lo_w[:, j], hi_w[:, j] = -DELTA_MAX, DELTA_MAX
-            elif name.endswith(".theta_dot"):
-                lo_w[:, j] = 0.0
+        lo_w, hi_w = straight_state_bounds(names, self.n)
         num.x("cs_w", (lo_w / scale).ravel(), (hi_w / scale).ravel())
         num.x("cs_worst", 0.0, np.inf)
         num.g("cs_epigraph", 0.0, np.inf)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import steady
 from ..problem import Block
-from .steady_states import DELTA_MAX
+from .steady_states import floor_pairs, straight_state_bounds
 
 #: the constraint's lower speed is V (1 - SPEED_MARGIN): the chair is then stable at V itself, not
 #: marginally (the criterion leaves out the castors' inertia under the chair's own acceleration, a
@@ -88,11 +88,7 @@ class HandsOff(Block):
 
     def set_speeds(self, num, req, lo: float, hi: float) -> None:
         """The constraint's two speeds (m/s) in ``num`` (the front moves the lower one)."""
-        data = []
-        for sf in self.surfaces:
-            env = req.chair.environment.on(sf)
-            data += [[env.f_rf, env.f_rr, lo], [env.f_rf, env.f_rr, hi]]
-        num.par("ho_scenario", np.array(data).ravel())
+        num.par("ho_scenario", floor_pairs(req.chair, self.surfaces, lo, hi).ravel())
 
     def relax(self, num, index):
         """Only the slope rows: the block's steady states and tangents stay solved (and its variables
@@ -101,21 +97,12 @@ class HandsOff(Block):
 
     def numbers(self, num, req):
         lo, hi = req.limits["hands_off_speeds"]
-        data = []
-        for sf in self.surfaces:
-            env = req.chair.environment.on(sf)
-            data += [[env.f_rf, env.f_rr, lo], [env.f_rf, env.f_rr, hi]]
-        num.par("ho_scenario", np.array(data).ravel())
+        num.par("ho_scenario", floor_pairs(req.chair, self.surfaces, lo, hi).ravel())
         names = [n.split("[")[0] for n in num.prob.x_names[num.prob.xslice["ho_w"]]][:len(num.prob.x_names[
             num.prob.xslice["ho_w"]]) // self.n]
         scale = steady.scale(req.chair, names)
         num.par("ho_w_scale", scale)
-        lo_w, hi_w = np.full((self.n, scale.size), -np.inf), np.full((self.n, scale.size), np.inf)
-        for j, name in enumerate(names):
-            if name.endswith(".delta"):
-                lo_w[:, j], hi_w[:, j] = -DELTA_MAX, DELTA_MAX
-            elif name.endswith(".theta_dot"):
-                lo_w[:, j] = 0.0
+        lo_w, hi_w = straight_state_bounds(names, self.n)
         num.x("ho_w", (lo_w / scale).ravel(), (hi_w / scale).ravel())
         num.g("ho_slope", 0.0, np.inf)
 

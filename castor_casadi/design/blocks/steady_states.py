@@ -23,6 +23,28 @@ DELTA_MAX = 1.3
 SCENARIO_ROWS = ("f_rf", "f_rr", "kappa", "v_wc")
 
 
+def floor_pairs(chair, surfaces, lo: float, hi: float) -> np.ndarray:
+    """(f_rf, f_rr, x) rows of a band's two ends on every floor, in the order floors x (lo, hi): the
+    scenarios of the blocks that judge straight runs at a band's ends (hands-off speeds, cross-slopes)."""
+    rows = []
+    for sf in surfaces:
+        env = chair.environment.on(sf)
+        rows += [[env.f_rf, env.f_rr, lo], [env.f_rf, env.f_rr, hi]]
+    return np.array(rows)
+
+
+def straight_state_bounds(names, n: int) -> tuple:
+    """(lo, hi), n x len(names), of n straight runs' unknowns ``names`` (unscaled): every castor on its
+    trailing branch (|delta| <= DELTA_MAX, theta_dot >= 0), the rest free."""
+    lo, hi = np.full((n, len(names)), -np.inf), np.full((n, len(names)), np.inf)
+    for j, name in enumerate(names):
+        if name.endswith(".delta"):
+            lo[:, j], hi[:, j] = -DELTA_MAX, DELTA_MAX
+        elif name.endswith(".theta_dot"):
+            lo[:, j] = 0.0
+    return lo, hi
+
+
 def scenario_rows(structure) -> tuple:
     """The p entries a scenario sets: floor, curvature, speed and the occupant's load (design/chairs.py)."""
     from ..chairs import load_entries

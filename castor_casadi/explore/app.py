@@ -26,7 +26,7 @@ import panel as pn
 from bokeh.io import curdoc
 
 from ..parameters import ParameterError
-from . import jobs, library
+from . import bokehjs, jobs, library
 from .controls import controls as controls_of
 from .plots import Plots
 from .readout import readout
@@ -382,6 +382,7 @@ def page(chair, source: str, surface: str = "hard"):
     doc = curdoc()
     if doc is not None:
         doc.on_session_destroyed(lambda context: p.close())
+        bokehjs.install(doc)
     return p.layout
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from bokeh.models import ColumnDataSource, HoverTool, Label, Span, Title
+from bokeh.models import ColumnDataSource, GlyphRenderer, HoverTool, Label, Range1d, Span, Title
 from bokeh.plotting import figure
 
 from ..parameters import surface as surface_of
@@ -25,6 +25,10 @@ DASH = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dashdot"}
 TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 #: |b_P| beyond which the push line is not drawn (the asymptotes of Eq. 22 where F_P = 0), m
 B_P_LIMIT = 3.0
+#: a glyph's coordinate columns in x and in y (the figure's ranges fit them)
+X_FIELDS, Y_FIELDS = ("x", "xs", "x0", "x1"), ("y", "ys", "y0", "y1")
+#: a figure's range is fitted anew when its data leave it or fill less than this share of it
+RANGE_FILL = 0.5
 #: a castor drawing's views: (horizontal, vertical) axis of each, for the hover
 VIEWS = {"front": ("b2, right", "height above D"), "top": ("b2, right", "b1, forward"),
          "side": ("b1, forward", "height above D")}
@@ -41,9 +45,11 @@ def _source(key, /, **columns):
 def _figure(title, x_label, y_label, key="", width=400, height=300, **kw):
     """A figure with its title and a second line that says how to read it (KEYS). Neither changes while
     the page runs: a title's change lays out the whole page in the browser; the numbers are in the
-    page's readout instead."""
+    page's readout instead. Its ranges are set by `Plots._fit` (fixed while the data stay well inside
+    them: a move then redraws the glyphs and nothing else, no new ticks, no new layout)."""
     f = figure(title=title, width=width, height=height, tools=TOOLS, x_axis_label=x_label,
-               y_axis_label=y_label, toolbar_location="right", min_border_left=60, **kw)
+               y_axis_label=y_label, toolbar_location="right", min_border_left=60,
+               x_range=Range1d(0, 1), y_range=Range1d(0, 1), **kw)
     f.title.text_font_size = "10.5pt"
     f.add_layout(Title(text=key, text_font_size="8.5pt", text_font_style="normal", text_color="#333333"), "above")
     return f
@@ -62,6 +68,44 @@ def _gaps(x, y, F_P):
     return b_P_with_gaps(np.asarray(x), np.asarray(y), np.asarray(F_P), limit=B_P_LIMIT)
 
 
+def _nice(lo: float, hi: float) -> tuple:
+    """[lo, hi] padded by 5 % each side and rounded out to a round step (about a twentieth of it)."""
+    span = hi - lo
+    if not span > 0:
+        span = max(abs(lo), abs(hi), 1e-3) * 0.2
+        lo, hi = lo - span / 2, hi + span / 2
+    lo, hi = lo - 0.05 * span, hi + 0.05 * span
+    raw = (hi - lo) / 20
+    base = 10.0 ** math.floor(math.log10(raw))
+    step = next(m * base for m in (1, 2, 5, 10) if m * base >= raw)
+    return math.floor(lo / step) * step, math.ceil(hi / step) * step
+
+
+def _extent(figure_, fields) -> tuple | None:
+    """(min, max) of a figure's glyph columns ``fields`` (finite values), None without any."""
+    lo, hi = math.inf, -math.inf
+    for r in figure_.renderers:
+        if not isinstance(r, GlyphRenderer):
+            continue
+        data = r.data_source.data
+        for name in fields:
+            column = getattr(r.glyph, name, None)
+            if not isinstance(column, str) or column not in data or not len(data[column]):
+                continue
+            v = data[column]
+            v = np.concatenate([np.asarray(x, float).ravel() for x in v]) if name.endswith("s") else \
+                np.asarray(v, float)
+            v = v[np.isfinite(v)]
+            if v.size:
+                lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
+    return (lo, hi) if lo <= hi else None
+
+
+def _widen(lo_hi, span) -> tuple:
+    middle = (lo_hi[0] + lo_hi[1]) / 2
+    return middle - span / 2, middle + span / 2
+
+
 def _same(a, b) -> bool:
     """Columns equal (NaN equal to NaN)."""
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
@@ -77,7 +121,7 @@ class Plots:
 
     def __init__(self, castors: tuple):
         self.castors = tuple(castors)
-        self.sources, self.notes, self.figures, self._sent = {}, {}, {}, {}
+        self.sources, self.notes, self.figures, self._sent, self._fitted = {}, {}, {}, {}, {}
         self._plan()
         self._moment()
         self._push()
@@ -98,7 +142,8 @@ class Plots:
     def _plan(self):
         f = self.figures["plan"] = _figure("The chair from above, to scale", "b2, right [m]", "b1, forward [m]",
                                            "⊕ G, ■ push position P, ▽ zero moment (straight line); wheels 40 mm wide",
-                                           width=380, height=480, match_aspect=True)
+                                           width=None, height=None, frame_width=300, frame_height=380,
+                                           match_aspect=True)
         wheels = self._add("plan.wheels", xs=[], ys=[], name=[], text=[])
         f.patches("xs", "ys", source=wheels, fill_color="#444444", line_color="black", fill_alpha=0.8)
         rims = self._add("plan.rims", xs=[], ys=[], name=[], text=[])
@@ -197,8 +242,9 @@ class Plots:
         """One drawing per castor, to scale in mm, third-angle projection: the front view (b2 right, height
         above D up), the top view above it (b2 right, b1 up), the side view to its right (b1 right)."""
         key = "to scale, mm from D; the bar: 100 mm"
-        f = self.figures[f"castor.{c}"] = _figure(f"Castor {c}: front, top and side views", "", "", key, width=400,
-                                                  height=480, match_aspect=True)
+        f = self.figures[f"castor.{c}"] = _figure(f"Castor {c}: front, top and side views", "", "", key,
+                                                  width=None, height=None, frame_width=340, frame_height=400,
+                                                  match_aspect=True)
         f.xaxis.visible = f.yaxis.visible = False
         f.xgrid.visible = f.ygrid.visible = False
         for view in VIEWS:
@@ -237,7 +283,35 @@ class Plots:
         self.draw_stability(pic.hands_off, pic.growth_now, pic.chair.use.v_wc)
         for v in pic.views:
             self._draw_castor(v, pic)
+        for key in self.figures:
+            self._fit(key)
         self.stamp.data = {"n": [self.stamp.data["n"][0] + 1], "compute_ms": [pic.compute_ms]}
+
+    def _fit(self, key) -> None:
+        """The figure's ranges: kept while its data stay inside them and fill at least RANGE_FILL of them,
+        else fitted anew (`_nice`); the aspect of a drawing to scale kept (its frame's pixels); a range
+        the designer panned or zoomed is left as it is until the figure's reset (which goes back to the
+        range set here)."""
+        f = self.figures[key]
+        now = (f.x_range.start, f.x_range.end, f.y_range.start, f.y_range.end)
+        if key in self._fitted and now != self._fitted[key]:
+            return
+        x, y = _extent(f, X_FIELDS), _extent(f, Y_FIELDS)
+        if x is None or y is None:
+            return
+
+        def inside(lo_hi, start, end):
+            return start <= lo_hi[0] and lo_hi[1] <= end and lo_hi[1] - lo_hi[0] >= RANGE_FILL * (end - start)
+        if key in self._fitted and inside(x, *now[:2]) and inside(y, *now[2:]):
+            return
+        xr, yr = _nice(*x), _nice(*y)
+        if f.match_aspect:                   # the same length per pixel in x and y: widen the narrower
+            per_px = max((xr[1] - xr[0]) / f.frame_width, (yr[1] - yr[0]) / f.frame_height)
+            xr = _widen(xr, per_px * f.frame_width)
+            yr = _widen(yr, per_px * f.frame_height)
+        f.x_range.update(start=xr[0], end=xr[1], reset_start=xr[0], reset_end=xr[1])
+        f.y_range.update(start=yr[0], end=yr[1], reset_start=yr[0], reset_end=yr[1])
+        self._fitted[key] = (xr[0], xr[1], yr[0], yr[1])
 
     def _draw_plan(self, pic):
         ch = pic.chair

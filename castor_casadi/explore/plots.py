@@ -81,20 +81,28 @@ def _nice(lo: float, hi: float) -> tuple:
     return math.floor(lo / step) * step, math.ceil(hi / step) * step
 
 
-def _extent(figure_, fields) -> tuple | None:
-    """(min, max) of a figure's glyph columns ``fields`` (finite values), None without any."""
-    lo, hi = math.inf, -math.inf
+def _columns(figure_) -> list:
+    """[(source, x columns, y columns)] of a figure's glyphs (the fields of X_FIELDS and Y_FIELDS they plot)."""
+    out = []
     for r in figure_.renderers:
-        if not isinstance(r, GlyphRenderer):
-            continue
-        data = r.data_source.data
-        for name in fields:
-            column = getattr(r.glyph, name, None)
-            if not isinstance(column, str) or column not in data or not len(data[column]):
+        if isinstance(r, GlyphRenderer):
+            props = r.glyph.properties()
+            fields = [[getattr(r.glyph, n) for n in names if n in props] for names in (X_FIELDS, Y_FIELDS)]
+            out.append((r.data_source, *([f for f in fs if isinstance(f, str)] for fs in fields)))
+    return out
+
+
+def _extent(columns, axis: int) -> tuple | None:
+    """(min, max) of the finite values of the ``axis`` columns (1: x, 2: y) of `_columns`, None without any."""
+    lo, hi = math.inf, -math.inf
+    for row in columns:
+        data = row[0].data
+        for name in row[axis]:
+            v = data.get(name)
+            if v is None or not len(v):
                 continue
-            v = data[column]
-            v = np.concatenate([np.asarray(x, float).ravel() for x in v]) if name.endswith("s") else \
-                np.asarray(v, float)
+            v = np.asarray(v, float) if not isinstance(v[0], (list, np.ndarray)) else \
+                np.concatenate([np.asarray(x, float).ravel() for x in v])
             v = v[np.isfinite(v)]
             if v.size:
                 lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
@@ -121,7 +129,7 @@ class Plots:
 
     def __init__(self, castors: tuple):
         self.castors = tuple(castors)
-        self.sources, self.notes, self.figures, self._sent, self._fitted = {}, {}, {}, {}, {}
+        self.sources, self.notes, self.figures, self._sent, self._fitted, self._columns = {}, {}, {}, {}, {}, {}
         self._plan()
         self._moment()
         self._push()
@@ -296,7 +304,9 @@ class Plots:
         now = (f.x_range.start, f.x_range.end, f.y_range.start, f.y_range.end)
         if key in self._fitted and now != self._fitted[key]:
             return
-        x, y = _extent(f, X_FIELDS), _extent(f, Y_FIELDS)
+        if key not in self._columns:
+            self._columns[key] = _columns(f)
+        x, y = _extent(self._columns[key], 1), _extent(self._columns[key], 2)
         if x is None or y is None:
             return
 

@@ -287,6 +287,9 @@ def test_explore_update_time_median_of_20_moves(page, server, capsys):
                      f"(min {min(times):.1f}, max {max(times):.1f}); CPU per move: server {server_cpu:.1f} ms, "
                      f"browser {browser_cpu:.1f} ms; load average {os.getloadavg()[0]:.1f}")
     assert len(times) == 20 and all(t > 0 for t in times) and browser and server_cpu > 0
+    # the page's fixes to BokehJS took (castor_casadi/explore/bokehjs.py: a quarter or more of the browser's CPU)
+    from castor_casadi.explore.bokehjs import FIXES
+    assert page.evaluate("window.castorBokehFixes") == list(FIXES)
     _reset(page)
 
 

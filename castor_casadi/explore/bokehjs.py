@@ -1,34 +1,45 @@
-"""A fix to BokehJS (3.5 to at least 3.9) that the page installs in the browser: a stylesheet is rewritten
-only when its text changes.
+"""Two fixes to BokehJS (3.5 to at least 3.9) that the page installs in the browser: a stylesheet is
+rewritten only when its text changes, and a figure's visuals take their colours, alphas and widths from
+the figure's own properties, not from CSS variables the page never defines.
 
 BokehJS gives every renderer of a figure (glyphs, axes, grids, titles, labels) its own element and, at
-every paint, rewrites that element's position stylesheet with the same text. Each rewrite invalidates the
-page's styles; the next visual property read (BokehJS consults CSS variables ``--bk-*`` for every colour,
-alpha and width, bokeh/bokeh issue 15286) then makes the browser recalculate them. On this page that was
-about 50 style recalculations per slider move, a quarter of the browser's CPU per move. Skipping a rewrite
-whose text is the one in place changes nothing the page shows (the stylesheet's content is the same) and
-leaves one recalculation per real change. Where BokehJS does not have the class (another version), the
-page stays as it is.
+every paint, rewrites that element's position stylesheet (a glyph's with its data's new bounding box).
+Each rewrite invalidates the page's styles; the next visual property read then makes the browser
+recalculate them, because BokehJS looks up a CSS variable ``--bk-*`` before every colour, alpha and width
+it paints (CSS theming of the canvas, opt-in for users but always consulted: bokeh/bokeh issue 15286).
+On this page that was about 50 style recalculations per slider move, a quarter to a third of the
+browser's CPU per move. Neither BokehJS, Panel nor this page defines such a variable, so the lookups
+always fall back to the model's value: answering that fallback at once, and skipping a rewrite whose text
+is the one in place, changes nothing the page shows and leaves the browser one recalculation per frame.
+Where BokehJS does not have these classes (another version), the page stays as it is.
 """
 from __future__ import annotations
 
 from bokeh.models import CustomJS
 
-#: installed once per page, when its document is ready; ``window.castorStyleSheetFix`` says it took
+#: the fixes' names as ``window.castorBokehFixes`` lists those that took (the browser test checks both)
+FIXES = ("stylesheets", "css variables")
+#: installed once per page, when its document is ready
 CODE = """
-if (!window.castorStyleSheetFix && window.Bokeh && Bokeh.require) {
+if (!window.castorBokehFixes && window.Bokeh && Bokeh.require) {
+  window.castorBokehFixes = [];
   try {
     const sheet = Bokeh.require("core/dom").InlineStyleSheet.prototype;
     const update = sheet._update;
     if (typeof update === "function") {
       sheet._update = function (css) { if (this.el.textContent !== css) update.call(this, css); };
-      window.castorStyleSheetFix = true;
+      window.castorBokehFixes.push("stylesheets");
     }
-  } catch (error) { window.castorStyleSheetFix = false; }
+    const visual = Bokeh.require("core/visuals/visual").VisualProperties.prototype;
+    if (typeof visual._get_css_value === "function") {
+      visual._get_css_value = function () { return ""; };     // no --bk-* variable is defined on the page
+      window.castorBokehFixes.push("css variables");
+    }
+  } catch (error) { }
 }
 """
 
 
 def install(doc) -> None:
-    """Install the fix in the browser of ``doc`` (a Bokeh Document) when it is ready."""
+    """Install the fixes in the browser of ``doc`` (a Bokeh Document) when it is ready."""
     doc.js_on_event("document_ready", CustomJS(code=CODE))

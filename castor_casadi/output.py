@@ -21,19 +21,38 @@ def comment_block(sign: str = "#") -> str:
 
 def write_csv(path, header, data, comments=()) -> Path | str:
     """CSV with '# ' comment lines (provenance, parameters, units), a header row and finite numbers
-    only; ``path`` ``-`` is standard output."""
-    data = np.atleast_2d(np.asarray(data, float))
-    if data.size and not np.all(np.isfinite(data)):
-        bad = np.argwhere(~np.isfinite(data))[0]
+    only (``"%.12g"``, the form of ``np.savetxt``); ``path`` ``-`` is standard output. ``data``: rows (a
+    2-D array or nested lists) or a list of columns (1-D numpy arrays of one length, e.g. a sweep's
+    result columns: never stacked into one array). Written a chunk of rows at a time (`formatter`:
+    compiled where a compiler is), into the one writer's temporary file, renamed when whole
+    (`io.open_output`)."""
+    from . import formatter
+    if isinstance(data, (list, tuple)) and data and all(isinstance(c, np.ndarray) and c.ndim == 1
+                                                         for c in data):
+        columns = [np.asarray(c) for c in data]
+    else:
+        data = np.atleast_2d(np.asarray(data, float))
+        columns = [data[:, j] for j in range(data.shape[1])] if data.size else []
+    n = len(columns[0]) if columns else 0
+    first = None
+    for j, c in enumerate(columns):                      # the first non-finite value, row by row
+        bad = np.flatnonzero(~np.isfinite(np.asarray(c, float)))
+        if bad.size and (first is None or bad[0] < first[0]):
+            first = (int(bad[0]), j)
+    if first is not None:
         raise NonFiniteResultError(f"{path}: refusing to write a non-finite value "
-                                   f"(row {bad[0]}, column {header[bad[1]]!r})")
-    buf = io.StringIO()
-    buf.write(comment_block())
+                                   f"(row {first[0]}, column {header[first[1]]!r})")
+    head = io.StringIO()
+    head.write(comment_block())
     for line in comments:
-        buf.write(f"# {line}\n")
-    buf.write(",".join(header) + "\n")
-    np.savetxt(buf, data, delimiter=",", fmt="%.12g")
-    return write_text(path, buf.getvalue())
+        head.write(f"# {line}\n")
+    head.write(",".join(header) + "\n")
+    template = formatter.Template([formatter.Field("" if j == 0 else ",", formatter.G12, c)
+                                   for j, c in enumerate(columns)], "\n")
+    with open_output(path) as fh:
+        fh.write(head.getvalue())
+        formatter.write(fh, template, n)
+    return path if is_stdout(path) else Path(path)
 
 
 def write_toml(path, text: str) -> Path | str:

@@ -118,3 +118,19 @@ def test_the_program_ends_without_finalising_only_after_success(tmp_path):
                             capture_output=True, text=True, timeout=300)
     assert failed.returncode == 2 and failed.stderr.splitlines()[-1] == "finalised"
     assert main(["steady", "--r-turn", "2", "--json"]) == 0          # in-process: returns
+
+
+@pytest.mark.skipif(backend.backend() == "vm" or backend.compiler() is None,
+                    reason="without compiled kernels a sweep builds the symbolic model (VM backend)")
+def test_a_warm_steady_sweep_of_six_castors_builds_no_symbolic_model():
+    """The steady kernels are found by the target's key (its chair structure) and options
+    (steady.kernels, function_cache.cached): a warm sweep of a six-castor chair builds no model and
+    imports no model module, and prints every row of its table."""
+    probe = _imported("steady", "--chair", "tests/data/six_castor.toml", "--curvature", "0:1:130")
+    assert probe["status"] == 0 and probe["model_builds"] == 0
+    loaded = [m for m in ("castor_casadi.model", "castor_casadi.kinematics", "castor_casadi.dynamics", "sympy")
+              if m in probe["modules"] or any(n.startswith(m + ".") for n in probe["modules"])]
+    assert loaded == [], loaded
+    lines = probe["out"].splitlines()
+    assert lines[0] == "chair six_castor: castors f1, f2, f3, f4, f5, f6" and len(lines) == 2 + 130 + 1
+    assert lines[2].split()[0] == "0.0000" and lines[-2].split()[0] == "1.0000"

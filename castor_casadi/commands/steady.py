@@ -80,20 +80,9 @@ def _summary(flags) -> None:
               "CSV column flags", file=sys.stderr)
 
 
-def _write_json(points) -> None:
-    lines = []
-    for point in points:
-        lines.append(dumps(point))
-        if len(lines) == 10_000:                # one write per slab, also on an unbuffered stdout
-            sys.stdout.write("\n".join(lines) + "\n")
-            lines = []
-    if lines:
-        sys.stdout.write("\n".join(lines) + "\n")
-
-
 def run(args) -> int:
     from .. import steady
-    from ..steady.table import json_points, presentation
+    from ..steady.table import _UNITS, CHUNK_ROWS, json_template, presentation
     t = steady.target(design_of_args(args))                 # the library routes the chair
     kappa = _curvatures(args, t.kappa)
     options = dict(branch=args.branch, swivel=args.swivel)
@@ -101,19 +90,30 @@ def run(args) -> int:
         s = steady.solve(t, float(kappa[0]), **options)
         for line in s.warnings:
             print(f"castor-casadi steady: warning: kappa = {kappa[0]:g} 1/m: {line}", file=sys.stderr)
-        points = [s.as_json()]
-    else:
-        out = steady.sweep(t, kappa=kappa, threads=args.threads, progress=True, **options)
-        points = json_points(out)
-    if args.json:
-        _write_json(points)
-    elif args.csv:
+        if args.json:
+            print(dumps(s.as_json()))
+        else:
+            for line in presentation(t).lines(kappa, [s.as_json()]):
+                print(line)
+        return 0
+    out = steady.sweep(t, kappa=kappa, threads=args.threads, progress=True, **options)
+    if args.csv:
         from ..output import write_csv           # the writers (and their imports) only for a file
         if write_csv(args.csv, *presentation(t).csv(out, args.branch, args.swivel)) != "-":
             print(f"wrote {args.csv}")
     else:
-        for line in presentation(t).lines(kappa, points):
-            print(line)
+        from .. import formatter
+        from ..provenance import info
+        if args.json:                            # JSON lines and the table: a chunk of rows at a time
+            template = json_template(out, info())
+            template.check_finite(lambda f, row: "refusing to print a non-finite number as JSON")
+            head, tail = [], []
+        else:
+            view = presentation(t)
+            template, head, tail = view.row_template(out), view.header(), [_UNITS]
+        sys.stdout.write("".join(line + "\n" for line in head))
+        formatter.write(sys.stdout, template, kappa.size, CHUNK_ROWS)
+        sys.stdout.write("".join(line + "\n" for line in tail))
     if kappa.size > 1:
         _summary(out["flags"])
     return 0

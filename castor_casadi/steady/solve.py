@@ -61,7 +61,8 @@ class Index:
 
     def __init__(self, layout, castors, p_layout):
         self.layout, self.castors = layout, tuple(castors)
-        self._i = {n: i for i, n in enumerate(layout.names)}
+        self.names = layout.names                # (a tuple built once: a sweep's flagged points read it)
+        self._i = {n: i for i, n in enumerate(self.names)}
         self.residual = self._i["residual"]
         self.stability = [self._i[f"{c}.stability"] for c in self.castors]
         self.kappa, self.v_wc = p_layout.index("kappa"), p_layout.index("v_wc")
@@ -220,7 +221,7 @@ def wheel_positions(t: Target, p) -> dict:
 def state_of(t: Target, opts, p, o, no_stable) -> ChairSteadyState:
     """The result object of one verified point (``o``: the kernel's outputs)."""
     R, ix = t.roles, index(t, opts)
-    d = dict(zip(ix.layout.names, o if isinstance(o, list) else o.tolist()))
+    d = dict(zip(ix.names, o if isinstance(o, list) else o.tolist()))
     kappa, v_wc = (float(p[R.layout.index(n)]) for n in ("kappa", "v_wc"))
     mu = float(R.chair(p, "mu"))
     castors = []
@@ -255,3 +256,21 @@ def state_of(t: Target, opts, p, o, no_stable) -> ChairSteadyState:
     if mask:
         object.__setattr__(state, "warnings", chair_warnings(state, positions, mu, unstable))
     return state
+
+
+def point_warnings(t: Target, opts, p, o: list, no_stable) -> list:
+    """``state_of(t, opts, p, o, no_stable).warnings`` without building the result objects (what the
+    sentences read of the point, as plain attributes: a sweep writer's flagged points)."""
+    from types import SimpleNamespace
+    R, ix = t.roles, index(t, opts)
+    d = dict(zip(ix.names, o))
+    unstable = bool(any(no_stable))
+    mask = int(d["flags"]) | (FLAGS["unstable"] if unstable else 0)
+    if not mask:
+        return []
+    castors = tuple(SimpleNamespace(name=c, eigenvalue=d[f"{c}.stability"], stable=d[f"{c}.stability"] < 0,
+                                    flags=int(d[f"{c}.flags"]), z_D_N=d[f"{c}.z_D_N"], z_F=d[f"{c}.z_F"],
+                                    F_t=d[f"{c}.F_t"], F_n=d[f"{c}.F_n"]) for c in t.castors)
+    point = SimpleNamespace(castors=castors, flags=mask, kappa=float(p[R.layout.index("kappa")]), F_P=d["F_P"],
+                            M_minus_P=-d["M_prime_P"])
+    return chair_warnings(point, t.positions, float(R.chair(p, "mu")), unstable)

@@ -16,7 +16,7 @@ from .checks import FLAGS
 from . import kernels
 from .equations import BODY_POSE
 from .solve import (RESIDUAL_TOL, NoStableBranchError, SteadyStateError, check_branch, index, no_stable_message,
-                    start, state_of)
+                    point_warnings, start, state_of)
 from .target import check_floor, target
 
 #: per-castor columns of a sweep's result, ``NAME.<column>`` (with ``terms`` also F_B1_D, F_B2_D, M_B3_D and
@@ -197,6 +197,21 @@ class SweepResult(dict):
         for r, v in varying.items():
             p[r] = v[i]
         return state_of(t, opts, p, O[:, i], no_stable[i])
+
+    def warnings(self, indices) -> list:
+        """The warnings of the points ``indices`` (each as ``state(i).warnings``; their outputs gathered at
+        once, no result objects built: a writer's flagged points)."""
+        t, opts, O, base, varying, no_stable = self._context
+        indices = np.asarray(indices, np.intp)
+        outputs, unstable = O[:, indices].T.tolist(), no_stable[indices].tolist()
+        rows = {r: v[indices].tolist() for r, v in varying.items()}
+        found = []
+        for j in range(indices.size):
+            p = base.copy()
+            for r, v in rows.items():
+                p[r] = v[j]
+            found.append(point_warnings(t, opts, p, outputs[j], unstable[j]))
+        return found
 
 
 def _at(value, k) -> float:

@@ -1,7 +1,8 @@
 """`castor-casadi bench --json --quick`: every figure of issues 13 and 23 that --quick measures is there,
 finite and positive (the values themselves are benchmarks, never asserted as timings); the figures of cold
 runs (a fresh compile cache: warm_simulate_spring_castor_s, cold_simulate_spring_castor_s,
-compile_peak_rss_mb) are left to the full bench."""
+compile_peak_rss_mb) and of the warm main job (main_job_warm_s) are left to the full bench; the six-castor
+chair the bench writes is tests/data/six_castor.toml."""
 import json
 import math
 import shutil
@@ -16,13 +17,15 @@ pytestmark = pytest.mark.heavy
 
 ROOT = Path(__file__).resolve().parents[1]
 RATIOS = ("sweep_over_kernel", "solve_over_kernel", "integrate_over_solve", "cli_help_over_python",
-          "chair_over_thesis", "chair_sweep_point_s")
+          "chair_over_thesis", "chair_sweep_point_s", "json_writer_over_solve", "csv_writer_over_solve",
+          "warm_steady_six_castor_s", "warm_steady_six_castor_over_thesis_cpu")
 TIMES = ("full_set_c_per_state", "kernel_per_point", "sweep_per_point", "solve_steady", "simulate_to_steady",
          "python_pass", "cli_help", "steady_point_process", "optimise_process", "study_all_process",
          "four_wheel_eom_set_s")
 GOALS = ("sweep_over_kernel", "sweep_bytes_per_point", "solve_over_kernel", "cli_help_over_python",
          "steady_point_process", "optimise_process", "study_all_process", "simulate_to_steady",
-         "peers_slower_than_c", "chair_over_thesis", "four_wheel_eom_set_s")
+         "peers_slower_than_c", "chair_over_thesis", "four_wheel_eom_set_s", "warm_steady_six_castor_s",
+         "warm_steady_six_castor_over_thesis_cpu", "json_writer_over_solve", "csv_writer_over_solve")
 
 
 def numbers(tree):
@@ -35,6 +38,11 @@ def numbers(tree):
             yield from numbers(v)
     elif isinstance(tree, (int, float)) and not isinstance(tree, bool):
         yield tree
+
+
+def test_the_bench_six_castor_chair_is_the_tests():
+    from castor_casadi.benchmark_process import SIX_CASTOR_TOML
+    assert SIX_CASTOR_TOML == (ROOT / "tests" / "data" / "six_castor.toml").read_text()
 
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="needs a C compiler (gcc)")

@@ -232,3 +232,20 @@ def test_report_is_written_whole_or_not_at_all(summary, tmp_path, monkeypatch):
     with pytest.raises(OSError, match="No space left"):
         report.write_design_report(summary, tmp_path / "out", n_mc=100)
     assert not (tmp_path / "out").exists() and list(tmp_path.iterdir()) == []
+
+
+def test_figures_drawn_by_a_worker_process_are_the_same_files(summary, written, tmp_path):
+    """Issue 23 item 4: with a figure worker (castor_casadi.figure_workers) the report's files are those
+    drawn in this process, byte for byte, and DESIGN.md differs only in its timings."""
+    from castor_casadi.figure_workers import Workers
+    out = tmp_path / "out"
+    with Workers(1) as workers:
+        assert workers.pool is not None
+        paths = report.write_design_report(summary, out, n_mc=10_000, seed=3, workers=workers)
+    ref_out, ref_paths, ref_text = written
+    assert [p.relative_to(out) for p in paths] == [p.relative_to(ref_out) for p in ref_paths]
+    for p, q in zip(paths[1:], ref_paths[1:]):
+        assert p.read_bytes() == q.read_bytes(), p.name
+    text = paths[0].read_text()
+    cut = lambda t: (t.split("## Timings")[0], t.split("## References")[1])     # noqa: E731
+    assert cut(text) == cut(ref_text) and "drawn by worker processes meanwhile" in text

@@ -137,3 +137,103 @@ def bench_cold_runs(repeat: int) -> dict:
           f"{fmt(r['cold_simulate_spring_castor_2_cores_s'])}")
     r["compile_peak_rss_mb"] = max(r["compile_peak_mb"].values())
     return r
+
+
+#: the six-castor chair of issue 23's warm steady goal (tests/data/six_castor.toml holds the same text):
+#: Table II's body and rear wheels, three castors on each side, one modified
+SIX_CASTOR_TOML = """\
+# A six-castor test chair (issue 23: the steady kernels' warm path on a chair with many castors): Table II's
+# body and rear wheels, three castors on each side, one of them modified; shares sum to 1.
+[chair]
+name = "six_castor"
+
+[load]
+mode = "shares"
+""" + "".join(f"""
+[[castor]]
+name = "f{i + 1}"
+a_f = {a}
+b_f = {b}
+{extra}load_share = 0.06
+""" for i, (a, b, extra) in enumerate([(0.44, 0.2, "phi_x = 0.05\nphi_y = 0.1\n"), (0.44, -0.2, ""),
+                                       (0.34, 0.22, ""), (0.34, -0.22, ""), (0.24, 0.24, ""),
+                                       (0.24, -0.24, "")])) + "".join(f"""
+[[wheel]]
+name = "{n}"
+a = 0.0
+b = {b}
+load_share = 0.32
+""" for n, b in (("r1", 0.28), ("r2", -0.28)))
+
+#: `optimise --out DIR` run through this probe: the CPU of the process itself and of its figure worker
+_MAIN_JOB_PROBE = """
+import resource, sys
+from castor_casadi.cli import main
+status = main(sys.argv[1:])
+s, c = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+print("CPU", s.ru_utime + s.ru_stime, c.ru_utime + c.ru_stime, file=sys.stderr)
+sys.exit(status)
+"""
+
+
+def bench_warm_runs(repeat: int, main_job: bool = True) -> dict:
+    """Issue 23 items 1 and 4, warm (after one warm-up run), medians of `repeat` runs, wall and CPU:
+    `steady` over 10^4 curvatures of the six-castor chair and of the thesis chair (the table, the
+    default output) in alternating runs, and the main job ``optimise --out DIR`` with its report (the
+    process and its figure worker), with its time on two idle cores from CPU times: the longer of the
+    main process's own CPU and half of all the CPU (process + worker); not with ``main_job`` False
+    (--quick: on a cold cache its warm-up run would compile the design NLP, a minute of CPU)."""
+    from .benchmarks import fmt
+    print(f"Warm whole processes (issue 23; medians of {repeat} runs after one warm-up)")
+    r = {}
+    with tempfile.TemporaryDirectory(prefix="castor_warm_") as tmp:
+        Path(tmp, "six_castor.toml").write_text(SIX_CASTOR_TOML)
+        runs = {"six_castor": ["-m", "castor_casadi", "steady", "--chair", "six_castor.toml", "--curvature",
+                               "0:1:10000"],
+                "thesis": ["-m", "castor_casadi", "steady", "--curvature", "0:1:10000"]}
+        found = {k: ([], []) for k in runs}
+        for args in runs.values():
+            wall_seconds(args, 1, tmp, warm_up=False)              # warm-up (compiles on a cold cache)
+        for _ in range(repeat):                                    # alternating: a load hits both alike
+            for k, args in runs.items():
+                w, c = wall_seconds(args, 1, tmp, warm_up=False)
+                found[k][0].append(w)
+                found[k][1].append(c)
+        for k in runs:
+            r[f"warm_steady_{k}_s"] = statistics.median(found[k][0])
+            r[f"warm_steady_{k}_cpu_s"] = statistics.median(found[k][1])
+            print(f"  {'python ' + ' '.join(runs[k]):<78}{fmt(r[f'warm_steady_{k}_s'])}   "
+                  f"(CPU {fmt(r[f'warm_steady_{k}_cpu_s']).strip()})")
+        r["warm_steady_six_castor_over_thesis_cpu"] = r["warm_steady_six_castor_cpu_s"] / r["warm_steady_thesis_cpu_s"]
+        print(f"    {'six castors / thesis chair (CPU)':<74}{r['warm_steady_six_castor_over_thesis_cpu']:9.2f}x")
+        if not main_job:
+            return r
+        args = ["-c", _MAIN_JOB_PROBE, "optimise", "--out", "main_job"]
+        walls, main_cpu, worker_cpu = [], [], []
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(PACKAGE_ROOT)] + (
+            [os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])),
+            CASTOR_CASADI_NLP_COMPILE="now", PYTHONPYCACHEPREFIX=os.path.join(tmp, ".pycache"))
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        for i in range(repeat + 1):
+            t0 = time.perf_counter()
+            done = subprocess.run([sys.executable, *args], cwd=tmp, env=env, stdin=subprocess.DEVNULL,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            elapsed = time.perf_counter() - t0
+            if done.returncode != 0:
+                raise RuntimeError(f"bench: the main job exited with {done.returncode}: "
+                                   f"{' '.join(done.stderr.split())[-300:]}")
+            if i:
+                own, children = map(float, done.stderr.splitlines()[-1].split()[1:3])
+                walls.append(elapsed)
+                main_cpu.append(own)
+                worker_cpu.append(children)
+        r["main_job_warm_s"] = statistics.median(walls)
+        r["main_job_warm_main_cpu_s"] = statistics.median(main_cpu)
+        r["main_job_warm_worker_cpu_s"] = statistics.median(worker_cpu)
+        r["main_job_warm_cpu_s"] = statistics.median([a + b for a, b in zip(main_cpu, worker_cpu)])
+        r["main_job_warm_2_cores_s"] = statistics.median([max(a, (a + b) / 2) for a, b in zip(main_cpu, worker_cpu)])
+    print(f"  {'python -m castor_casadi optimise --out main_job (the main job, its report)':<78}"
+          f"{fmt(r['main_job_warm_s'])}   (CPU {fmt(r['main_job_warm_main_cpu_s']).strip()} + figure worker "
+          f"{fmt(r['main_job_warm_worker_cpu_s']).strip()})")
+    print(f"    {'on two idle cores (from CPU: max(main, all / 2))':<74}{fmt(r['main_job_warm_2_cores_s'])}")
+    return r

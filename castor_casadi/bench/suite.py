@@ -48,7 +48,13 @@ GOALS = {"sweep_over_kernel": (1.25, "x"), "sweep_bytes_per_point": (200.0, "B")
          "warm_simulate_spring_castor_s": (1.0, "s (CPU time of the whole process: wall on an idle core)"),
          "cold_simulate_spring_castor_2_cores_s": (30.0, "s (on two idle cores from CPU times: the process's own "
                                                           "CPU plus the compilers' CPU over the two cores)"),
-         "compile_peak_rss_mb": (1500.0, "MB")}
+         "compile_peak_rss_mb": (1500.0, "MB"),
+         "warm_steady_six_castor_s": (0.6, "s (CPU time of the whole process: wall on an idle core)"),
+         "warm_steady_six_castor_over_thesis_cpu": (3.0, "x (CPU, the thesis chair's same run)"),
+         "json_writer_over_solve": (5.0, "x (CPU per point, the sweep on one thread)"),
+         "csv_writer_over_solve": (2.0, "x (CPU per point, the sweep on one thread)"),
+         "main_job_warm_2_cores_s": (5.0, "s (on two idle cores from CPU times: the longer of the main process's "
+                                          "CPU and half of all the CPU with the figure worker)")}
 
 
 def per_call(fn, repeat: int, min_time: float = 0.02) -> float:
@@ -311,6 +317,58 @@ def bench_sweep_scaling(params: Parameters, sizes) -> dict:
     return r
 
 
+def bench_writers(repeat: int, n: int) -> dict:
+    """Issue 23 item 3: the streaming writers of a sweep of the thesis chair over ``n`` curvatures against
+    the sweep itself, CPU time (thread time) per point in interleaved rounds (medians): the sweep on one
+    thread, its JSON lines and its CSV written to /dev/null (every byte formatted; `formatter`: compiled C
+    where a compiler is) and the printed table; the largest memory the writers take beyond the sweep's
+    outputs (tracemalloc: their chunk, not the sweep)."""
+    import tracemalloc
+
+    from . import formatter, steady
+    from .output import write_csv
+    from .provenance import info
+    from .steady.table import CHUNK_ROWS, json_template, presentation
+    t = steady.target(Parameters())
+    kappa = np.linspace(-1.0, 1.0, n)
+    steady.sweep(t, kappa=kappa[:1000], threads=1)            # kernels loaded
+    out = steady.sweep(t, kappa=kappa, threads=1)
+    view = presentation(t)
+
+    def json_lines(sink):
+        formatter.write(sink, json_template(out, info()), n, CHUNK_ROWS)
+
+    def table(sink):
+        formatter.write(sink, view.row_template(out), n, CHUNK_ROWS)
+    rounds = {"solve": [], "json": [], "csv": [], "table": []}
+    with open(os.devnull, "w", encoding="utf-8") as sink:
+        for _ in range(repeat):
+            for name, run in (("solve", lambda: steady.sweep(t, kappa=kappa, threads=1)),
+                              ("json", lambda: json_lines(sink)), ("table", lambda: table(sink)),
+                              ("csv", lambda: write_csv(os.devnull, *view.csv(out, "stable", "multibody")))):
+                c0 = time.thread_time()
+                run()
+                rounds[name].append((time.thread_time() - c0) / n)
+        peaks = {}
+        for name, run in (("json", lambda: json_lines(sink)),
+                          ("csv", lambda: write_csv(os.devnull, *view.csv(out, "stable", "multibody")))):
+            tracemalloc.start()
+            run()
+            peaks[name] = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+    per = {k: statistics.median(v) for k, v in rounds.items()}
+    ratios = {f"{k}_writer_over_solve": statistics.median([a / b for a, b in zip(rounds[k], rounds["solve"])])
+              for k in ("json", "csv", "table")}
+    print(f"Streaming writers (issue 23), thesis chair, {n} points, CPU per point, medians of {repeat} "
+          f"interleaved rounds ({'compiled' if formatter.compiled() else 'Python'} formatter)")
+    for k in rounds:
+        print(f"  {k:<8}{fmt(per[k])}" + ("" if k == "solve" else f"   {ratios[f'{k}_writer_over_solve']:.2f}x the "
+                                          f"sweep; peak memory {peaks.get(k, 0) / 1e6:.1f} MB" if k in peaks else
+                                          f"   {ratios[f'{k}_writer_over_solve']:.2f}x the sweep"))
+    return {"per_point_cpu": per, **ratios, "points": n, "compiled": formatter.compiled(),
+            "peak_bytes": peaks, "peak_bytes_per_point": {k: v / n for k, v in peaks.items()}}
+
+
 def run_all(quick: bool = False, repeat: int | None = None, peers: bool = True,
             processes: bool = True) -> dict:
     """Every benchmark, printed; returns the figures (`summary` turns them into the JSON layout)."""
@@ -340,6 +398,8 @@ def run_all(quick: bool = False, repeat: int | None = None, peers: bool = True,
     print()
     out["chair_steady"] = bench_chair_steady(params, repeat, n_sweep)
     print()
+    out["writers"] = bench_writers(repeat, 10_000 if quick else 100_000)
+    print()
     if not quick:
         out["integrator"] = bench_integrator(params, repeat)
         print()
@@ -349,6 +409,8 @@ def run_all(quick: bool = False, repeat: int | None = None, peers: bool = True,
     print()
     if processes:
         out["processes"] = benchmark_process.bench_processes(quick, max(1, min(repeat, 5)))
+        print()
+        out["warm"] = benchmark_process.bench_warm_runs(1 if quick else max(1, min(repeat, 5)), main_job=not quick)
         print()
         if not quick:
             out["cold"] = benchmark_process.bench_cold_runs(max(1, min(repeat, 5)))
@@ -429,6 +491,20 @@ def summary(r: dict) -> dict:
                        cold_simulate_spring_castor_2_cores_s=cold["cold_simulate_spring_castor_2_cores_s"],
                        compile_peak_rss_mb=cold["compile_peak_rss_mb"])
         out["compile_peak_mb_by_run"] = cold["compile_peak_mb"]
+    if "warm" in r:                         # issue 23 items 1 and 4: whole processes, warm
+        warm = r["warm"]
+        out.update({k: warm[k] for k in ("warm_steady_six_castor_s", "main_job_warm_s") if k in warm})
+        out["warm_steady_six_castor_over_thesis_cpu"] = warm["warm_steady_six_castor_over_thesis_cpu"]
+        times.update({k: v for k, v in warm.items() if k not in out})
+        figures.update(warm_steady_six_castor_s=warm["warm_steady_six_castor_cpu_s"],
+                       warm_steady_six_castor_over_thesis_cpu=warm["warm_steady_six_castor_over_thesis_cpu"])
+        if "main_job_warm_2_cores_s" in warm:
+            figures["main_job_warm_2_cores_s"] = warm["main_job_warm_2_cores_s"]
+    wr = r["writers"]                        # issue 23 item 3
+    out["json_writer_over_solve"] = figures["json_writer_over_solve"] = wr["json_writer_over_solve"]
+    out["csv_writer_over_solve"] = figures["csv_writer_over_solve"] = wr["csv_writer_over_solve"]
+    out["table_writer_over_solve"] = wr["table_writer_over_solve"]
+    out["writers"] = {k: wr[k] for k in ("points", "compiled", "per_point_cpu", "peak_bytes", "peak_bytes_per_point")}
     if "sweep_scaling" in r:
         out["sweep_scaling_per_point"] = r["sweep_scaling"]
     if r["optimiser"]["scenarios"]:
@@ -441,7 +517,8 @@ def summary(r: dict) -> dict:
                     for name, (goal, unit) in GOALS.items() if name in figures}
     if r["quick"]:
         out["goals_note"] = ("--quick: one repeat, 1,000 points, `study sim7 --coarse` for study_all_process, no "
-                             "cold runs (warm/cold simulate, compile peaks), only the quick peers; "
+                             "cold runs (warm/cold simulate, compile peaks), no warm main job (main_job_warm_s), "
+                             "the writers over 10,000 points, only the quick peers; "
                              "a smoke test of the figures, not a measurement of the goals")
     symengine = fs["peers_cpu"].get("symengine_llvm_same_graph")
     if symengine:                           # issue 23: the generated C <= 0.9 x symengine's LLVM, one graph, CPU

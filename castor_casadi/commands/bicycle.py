@@ -29,6 +29,7 @@ def add_parser(sub):
                         "capsize_speed, M, C1, K0, K2) instead of the summary")
     p.add_argument("--out", default="castor_out/bicycle",
                    help="output folder for bicycle.csv and bicycle.png (default castor_out/bicycle)")
+    p.add_argument("--no-plot", action="store_true", help="write the CSV only (no figure: no matplotlib)")
     return p
 
 
@@ -60,8 +61,8 @@ def run(args) -> int:
     bounds = bike.stability(canon, grid)
     eig = np.array([canon.eigenvalues(v) for v in speeds])
     out = Path(args.out)
-    _write(out, speeds, eig, canon, bounds, args.method)
-    files = [str(out / "bicycle.csv"), str(out / "bicycle.png")]
+    _write(out, speeds, eig, canon, bounds, args.method, plot=not args.no_plot)
+    files = [str(out / "bicycle.csv")] + ([] if args.no_plot else [str(out / "bicycle.png")])
     if args.json:
         from .common import dumps
         print(dumps(dict(speeds=speeds.tolist(),
@@ -82,12 +83,12 @@ def run(args) -> int:
         print(f"{label}: {text}")
     if bounds.weave_speed is not None and bounds.capsize_speed is not None:
         print(f"self-stable from {bounds.weave_speed:.6f} to {bounds.capsize_speed:.6f} m/s")
-    print(f"wrote {files[0]} and {files[1]}")
+    print("wrote " + " and ".join(files))
     return 0
 
 
-def _write(out: Path, speeds, eig, canon, bounds, method: str) -> None:
-    """bicycle.csv and bicycle.png, both or neither (castor_casadi.io.staged_folder)."""
+def _write(out: Path, speeds, eig, canon, bounds, method: str, plot: bool = True) -> None:
+    """bicycle.csv and (``plot``) bicycle.png, both or neither (castor_casadi.io.staged_folder)."""
     import numpy as np
 
     from ..io import staged_folder
@@ -97,10 +98,11 @@ def _write(out: Path, speeds, eig, canon, bounds, method: str) -> None:
     comments = [f"castor_casadi bicycle, method={method}: eigenvalues of the Whipple bicycle benchmark "
                 "(lean, steer) at each speed, sorted by real part", SOURCE,
                 f"weave_speed = {bounds.weave_speed!r} m/s, capsize_speed = {bounds.capsize_speed!r} m/s"]
-    fig = _plot(speeds, eig, bounds)
+    fig = _plot(speeds, eig, bounds) if plot else None
     with staged_folder(out) as stage:
         write_csv(stage / "bicycle.csv", header, data, comments)
-        save_figure(fig, stage / "bicycle.png", dpi=120)
+        if fig is not None:
+            save_figure(fig, stage / "bicycle.png", dpi=120)
 
 
 def _plot(speeds, eig, bounds):

@@ -83,16 +83,40 @@ def options_from_args(args) -> dict:
 
 def run(args) -> int:
     import time
+
+    from ..figure_workers import Workers, default_workers
+    from ..io import check_folder
+    check_folder(args.out)                         # before the solve, not after it
+    # the main job's report draws its figures in worker processes, spawned now: they import matplotlib
+    # while the design is solved, and draw while this process computes the report's numbers
+    drawing = not args.no_plot and args.objective == MAIN_JOB
+    with Workers(default_workers() if drawing else 0) as workers:
+        return _run(args, workers, time.perf_counter())
+
+
+def _run(args, workers, t0) -> int:
+    import time
     from ..design import outputs
     from ..design.builder import design
-    from ..io import check_folder
-    t0 = time.perf_counter()
     chair = chair_from_args(args)
     options = options_from_args(args)
-    check_folder(args.out)                         # before the solve, not after it
     res = design(chair, objective=args.objective, nlp_cache=True, **options)
     note = sys.stderr if args.json else sys.stdout
     files, sensitivity = [], []
+    printed = []
+
+    def result():                                  # the result, printed before the report is drawn
+        if args.json:
+            return
+        if res.summary is not None:
+            print(res.verdict)
+            nlp = sum(res.timings.get(k, 0) for k in ("setup", "build", "nlp", "pareto"))
+            print(f"  (NLP {nlp:.2f} s including the Pareto front; "
+                  + ", ".join(f"{k} {v:.2f} s" for k, v in res.timings.items()) + ")", flush=True)
+        elif res.result is not None:
+            _print(res.result)
+            sys.stdout.flush()
+        printed.append(True)
     if res.success:
         if args.json and res.summary is not None:              # dM_P/dp per scenario (design.tolerance, exact)
             from ..design.tolerance import sensitivities
@@ -100,19 +124,15 @@ def run(args) -> int:
             sensitivity = sensitivities(res.summary)
             res.timings["sensitivity"] = time.perf_counter() - t1
         t1 = time.perf_counter()
-        files = outputs.write(res, args.out, report=not args.no_plot, save=args.save)
+        files = outputs.write(res, args.out, report=not args.no_plot, save=args.save, workers=workers,
+                              before_report=result)
         if res.summary is not None and not args.no_plot:
             res.timings["report"] = time.perf_counter() - t1
     res.timings["total (in process)"] = time.perf_counter() - t0
     if args.json:
         print(dumps(res.as_json() | {"sensitivity": sensitivity, "files": files}))
-    elif res.summary is not None:
-        print(res.verdict)
-        nlp = sum(res.timings.get(k, 0) for k in ("setup", "build", "nlp", "pareto"))
-        print(f"  (NLP {nlp:.2f} s including the Pareto front; "
-              + ", ".join(f"{k} {v:.2f} s" for k, v in res.timings.items()) + ")")
-    elif res.result is not None:
-        _print(res.result)
+    elif not printed:
+        result()
     if files:
         print("wrote " + ", ".join(files), file=note)
     if not res.success:

@@ -58,6 +58,7 @@ def add_parser(sub):
                         "critical_speeds, the trail and mass sweeps) instead of the summary")
     p.add_argument("--out", default="castor_out/stability",
                    help="output folder for the CSV files and stability.png (default castor_out/stability)")
+    p.add_argument("--no-plot", action="store_true", help="write the CSVs only (no figures: no matplotlib)")
     return p
 
 
@@ -117,7 +118,8 @@ def run(args) -> int:
     charts = {} if not compliant else {
         x: st.flutter.chart(chair, x, _thin(values), _thin(speeds), **options)
         for x, values in (("L_ex", trails), ("c_delta", dampings))}
-    files = [str(p) for p in st.files.write(Path(args.out), sweeps, critical, charts, flutter)]
+    files = [str(p) for p in st.files.write(Path(args.out), sweeps, critical, charts, flutter,
+                                            figures=not args.no_plot)]
     if args.json:
         print(dumps(dict(speeds=s.values.tolist(),
                          eigenvalues=[[[z.real, z.imag] for z in row] for row in s.eigenvalues],

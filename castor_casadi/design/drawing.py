@@ -72,14 +72,20 @@ def drawing(chair, castor: str, swivel: str = "multibody", b_P: float | None = N
     return fig
 
 
-def write_drawings(summary, out_dir) -> list[Path]:
-    """``castor_NAME.svg`` and ``.pdf`` of every modified castor into ``out_dir`` (created)."""
+def draw_castor(summary, name: str, out_dir) -> list[Path]:
+    """``castor_NAME.svg`` and ``.pdf`` of castor ``name`` into ``out_dir`` (created; a figure worker's job)."""
     from ..io import make_folder
     from ..output import save_figure
     out = make_folder(out_dir)
-    paths = []
+    fig = drawing(summary.chair, name, summary.swivel, summary.b_P)
+    return [Path(save_figure(fig, Path(out) / f"castor_{name}.{fmt}")) for fmt in DRAWING_FORMATS]
+
+
+def write_drawings(summary, out_dir, workers=None) -> list[Path]:
+    """``castor_NAME.svg`` and ``.pdf`` of every modified castor into ``out_dir`` (created); with
+    ``workers`` (`castor_casadi.figure_workers.Workers`) only submitted, as `figures.write_figures`."""
+    if workers is None:
+        return [path for c in summary.modified for path in draw_castor(summary, c, out_dir)]
     for c in summary.modified:
-        fig = drawing(summary.chair, c, summary.swivel, summary.b_P)
-        for fmt in DRAWING_FORMATS:
-            paths.append(Path(save_figure(fig, Path(out) / f"castor_{c}.{fmt}")))
-    return paths
+        workers.submit(draw_castor, summary, c, out_dir)
+    return [Path(out_dir) / f"castor_{c}.{fmt}" for c in summary.modified for fmt in DRAWING_FORMATS]

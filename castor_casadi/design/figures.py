@@ -349,28 +349,49 @@ def potential_figure(summary: DesignSummary):
     return fig
 
 
-def write_figures(summary: DesignSummary, out_dir, fmt: str = "png", dpi: int = 100) -> dict:
-    """All figures of the report into ``out_dir`` (created): stem -> Path, in the order of FIGURES."""
-    if fmt not in FORMATS:
-        raise ValueError(f"fmt = {fmt!r}; allowed: {', '.join(FORMATS)}")
+def figure_stems(summary: DesignSummary) -> list:
+    """The report's figures (file stems) in the order of FIGURES, the answer's after them."""
+    from . import figures_answer
+    return list(FIGURES) + (list(figures_answer.FIGURES) if summary.answer else [])
+
+
+def draw(summary: DesignSummary, stems, out_dir, fmt: str = "png", dpi: int = 100) -> dict:
+    """The figures ``stems`` of the report into ``out_dir`` (created): stem -> Path (a figure worker's job:
+    `write_figures`)."""
     from ..io import make_folder
+    from . import figures_answer
     out = make_folder(out_dir)
-    data = curves(summary)
+    data = curves(summary) if {"moment_curves", "push_lines"} & set(stems) else None
     builders = {"castor_views": lambda: castor_drawing(summary.chair, summary.swivel, summary.modified),
                 "moment_curves": lambda: moment_curves(summary, data),
                 "push_lines": lambda: push_lines(summary, data),
                 "pareto_front": lambda: pareto_front(summary),
                 "potential": lambda: potential_figure(summary)}
-    from . import figures_answer
-    stems = dict(FIGURES)
-    if summary.answer:                                 # the answer's figures (design/figures_answer.py)
-        stems |= figures_answer.FIGURES
-        builders |= {k: (lambda f=f: f(summary)) for k, f in figures_answer.BUILDERS.items()}
+    builders |= {k: (lambda f=f: f(summary)) for k, f in figures_answer.BUILDERS.items()}
     extra = {"pil_kwargs": {"compress_level": 3}} if fmt == "png" else {}
-    paths = {}
-    for stem in stems:
-        paths[stem] = Path(save_figure(builders[stem](), Path(out) / f"{stem}.{fmt}", dpi=dpi, **extra))
-    return paths
+    return {stem: Path(save_figure(builders[stem](), Path(out) / f"{stem}.{fmt}", dpi=dpi, **extra))
+            for stem in stems}
+
+
+#: figures drawn together by one worker (they share their curves)
+_TOGETHER = (("moment_curves", "push_lines"),)
+
+
+def write_figures(summary: DesignSummary, out_dir, fmt: str = "png", dpi: int = 100, workers=None) -> dict:
+    """All figures of the report into ``out_dir``: stem -> Path, in the order of `figure_stems`. With
+    ``workers`` (`castor_casadi.figure_workers.Workers`) they are only submitted: the files exist once
+    ``workers.wait()`` returns."""
+    if fmt not in FORMATS:
+        raise ValueError(f"fmt = {fmt!r}; allowed: {', '.join(FORMATS)}")
+    stems = figure_stems(summary)
+    if workers is None:
+        return draw(summary, stems, out_dir, fmt, dpi)
+    jobs = [[s] for s in stems if not any(s in group for group in _TOGETHER)]
+    jobs += [[s for s in group if s in stems] for group in _TOGETHER]
+    for job in jobs:
+        if job:
+            workers.submit(draw, summary, job, out_dir, fmt, dpi)
+    return {stem: Path(out_dir) / f"{stem}.{fmt}" for stem in stems}
 
 
 def caption(stem: str) -> str:

@@ -62,19 +62,23 @@ def optimum_text(res) -> str:
     return "\n".join(head) + "\n" + chair_text(r.chair, r.problem.get("modified"))
 
 
-def write(res, out, report: bool = True, save=None) -> list[str]:
-    """Write a verified result's files into ``out`` (and the optimum also to ``save``; "-": standard output);
-    returns the paths written, optimum.toml first."""
+def write(res, out, report: bool = True, save=None, workers=None, before_report=None) -> list[str]:
+    """Write a verified result's files into ``out`` (and the optimum also to ``save``; "-": standard output):
+    the optimum first, then (``report``) DESIGN.md with its figures, drawn by ``workers`` where given
+    (`castor_casadi.figure_workers.Workers`); ``before_report()`` runs between the two (the command prints
+    its result there). Returns the paths written, optimum.toml first."""
     from ..output import save_figure, write_toml
     out = Path(out)
     files = []
+    text = optimum_text(res)
+    for path in [out / "optimum.toml"] + ([save] if save else []):
+        if write_toml(path, text) != "-":              # --save -: the TOML on standard output
+            files.append(str(path))
+    if before_report is not None:
+        before_report()
     if report and res.summary is not None:
         from .report import write_design_report
-        files += [str(f) for f in write_design_report(res.summary, out)]
-    text = optimum_text(res)
-    for i, path in enumerate([out / "optimum.toml"] + ([save] if save else [])):
-        if write_toml(path, text) != "-":              # --save -: the TOML on standard output
-            files.insert(0, str(path)) if i == 0 else files.append(str(path))
+        files[1:1] = [str(f) for f in write_design_report(res.summary, out, workers=workers)]
     if report and res.summary is None:
         from .figures import optimum_figure
         files.append(str(save_figure(optimum_figure(res.result), out / "optimise.png", dpi=110)))

@@ -217,9 +217,11 @@ def render(summary: DesignSummary, ev: dict, sens: list, table: list, mc: dict, 
 
 
 def write_design_report(summary: DesignSummary, out_dir, fmt: str = "png", n_mc: int = 10_000,
-                        seed: int = 20240909, distribution: str = "uniform") -> list[Path]:
+                        seed: int = 20240909, distribution: str = "uniform", workers=None) -> list[Path]:
     """DESIGN.md, figures/ and design.toml into ``out_dir``, whole or not at all; returns their paths (in
-    ``out_dir``). Raises ReportError when the summary disagrees with the root solve."""
+    ``out_dir``). Raises ReportError when the summary disagrees with the root solve. With ``workers``
+    (`castor_casadi.figure_workers.Workers`) the figures and drawings are drawn there, while this process
+    computes the report's numbers."""
     t = {}
     clock = (time.perf_counter(), time.process_time())
 
@@ -229,23 +231,26 @@ def write_design_report(summary: DesignSummary, out_dir, fmt: str = "png", n_mc:
         t[name] = (now[0] - clock[0], now[1] - clock[1])
         clock = now
 
-    ev = reevaluate(summary)
-    lap("re-evaluation (root solves)")
-    sens = tolerance.sensitivities(summary)
-    table = tolerance.tolerance_table(summary, sens)
-    lap("sensitivities")
-    mc = tolerance.monte_carlo(summary, n=n_mc, seed=seed, distribution=distribution, sens=sens)
-    lap(f"Monte Carlo ({n_mc} x {len(summary.scenarios)} steady states)")
     out = Path(out_dir)
     with staged_folder(out) as stage:
-        paths = figures.write_figures(summary, stage / "figures", fmt=fmt)
-        lap("figures")
+        paths = figures.write_figures(summary, stage / "figures", fmt=fmt, workers=workers)
         drawn = []
         if summary.answer:
             from .drawing import write_drawings
-            drawn = write_drawings(summary, stage / "drawings")
-            lap("drawings (SVG, PDF)")
+            drawn = write_drawings(summary, stage / "drawings", workers=workers)
+        if workers is None:
+            lap("figures and drawings")
+        ev = reevaluate(summary)
+        lap("re-evaluation (root solves)")
+        sens = tolerance.sensitivities(summary)
+        table = tolerance.tolerance_table(summary, sens)
+        lap("sensitivities")
+        mc = tolerance.monte_carlo(summary, n=n_mc, seed=seed, distribution=distribution, sens=sens)
+        lap(f"Monte Carlo ({n_mc} x {len(summary.scenarios)} steady states)")
         write_toml(stage / "design.toml", design_file(summary))
+        if workers is not None:
+            workers.wait()
+            lap("waiting for the figures and drawings (drawn by worker processes meanwhile)")
         timings = {f"{k} (before the report)": (v, None) for k, v in summary.timings.items()} | t
         text = render(summary, ev, sens, table, mc, paths, timings, stage, drawn)
         write_text(stage / "DESIGN.md", text)

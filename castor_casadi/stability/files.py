@@ -38,17 +38,18 @@ def comments(s, critical=()) -> list:
     return out
 
 
-def write(out, sweeps: dict, critical=(), charts=None, flutter=()) -> list:
-    """The CSV of each sweep (``sweeps``: x -> Sweep) and the figure, in folder ``out`` (staged:
-    castor_casadi.io.staged_folder); with flutter ``charts`` (x -> flutter.Chart) also their CSVs and
-    FLUTTER_FIGURE. Returns the paths."""
+def write(out, sweeps: dict, critical=(), charts=None, flutter=(), figures: bool = True) -> list:
+    """The CSV of each sweep (``sweeps``: x -> Sweep) and (``figures``) the figure, in folder ``out``
+    (staged: castor_casadi.io.staged_folder); with flutter ``charts`` (x -> flutter.Chart) also their CSVs
+    and FLUTTER_FIGURE. Returns the paths."""
     from ..io import staged_folder
     from ..output import save_figure, write_csv
-    import matplotlib.pyplot as plt
     out, charts = Path(out), charts or {}
-    figs = {FIGURE_NAME: plot(sweeps, critical, flutter)}
-    if charts:
-        figs[FLUTTER_FIGURE] = plot_charts(charts, flutter)
+    figs = {}
+    if figures:
+        figs[FIGURE_NAME] = plot(sweeps, critical, flutter)
+        if charts:
+            figs[FLUTTER_FIGURE] = plot_charts(charts, flutter)
     names = [CSV_NAMES[x] for x in sweeps] + [CHART_NAMES[x] for x in charts] + list(figs)
     with staged_folder(out) as stage:
         for x, s in sweeps.items():
@@ -65,8 +66,10 @@ def write(out, sweeps: dict, critical=(), charts=None, flutter=()) -> list:
                          for f in flutter])
         for name, fig in figs.items():
             save_figure(fig, stage / name, dpi=120)
-    for fig in figs.values():
-        plt.close(fig)
+    if figs:
+        import matplotlib.pyplot as plt
+        for fig in figs.values():
+            plt.close(fig)
     return [out / n for n in names]
 
 

@@ -234,7 +234,8 @@ def summary_lines(r: dict) -> list:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """--out, --coarse, --workers (shared by `castor-casadi study` and the scripts in studies/)."""
+    """--out, --coarse, --workers, --svg, --no-plot, --chair (shared by `castor-casadi study` and the scripts
+    in studies/)."""
     parser.add_argument("--out", default=str(DEFAULT_OUT),
                         help="output folder (default castor_out/study in the current directory)")
     parser.add_argument("--coarse", action="store_true", help="reduced grids (a quick check)")
@@ -242,6 +243,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="background processes that draw the figures (default: 2, or 1 on a single "
                              f"core; here {default_workers()}; 0: none)")
     parser.add_argument("--svg", action="store_true", help="also write every figure as SVG (default PNG only)")
+    parser.add_argument("--no-plot", action="store_true",
+                        help="no figures (the numbers, CSV files, REPORT.md and headline.json only)")
     parser.add_argument("--chair", metavar="NAME|FILE.toml",
                         help="study four_wheel only: the chair (a built-in or a chair file, docs/chairs.md; "
                              "default four_wheel), in shares mode with the modified castor named f1")
@@ -258,7 +261,7 @@ def run_from_args(name: str, args) -> int:
         from ..chair import load_chair
         chair = load_chair(args.chair)
     r = run_study(name, out=args.out, coarse=args.coarse, progress=True, workers=args.workers,
-                  formats=("png", "svg") if args.svg else ("png",), chair=chair)
+                  figures=not args.no_plot, formats=("png", "svg") if args.svg else ("png",), chair=chair)
     print("\n".join(summary_lines(r)))
     return 0
 

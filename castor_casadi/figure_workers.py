@@ -1,0 +1,105 @@
+"""Figures drawn off the critical path: background processes that draw while the main process computes.
+
+`Workers(n)` spawns ``n`` processes at once and warms each up (matplotlib imported, its fonts loaded: about
+0.8 s of CPU that would otherwise come after the numbers), so that by the time a command has its numbers
+the workers are ready. ``submit(function, *args)`` runs a module-level function (its arguments pickled:
+a design summary is 27 kB) in a worker; `wait` returns the results in submission order. With ``n = 0``,
+or when the pool cannot start or breaks (a calling script without an ``if __name__ == "__main__"``
+guard), the functions run in this process instead, so the files are the same either way. Workers ignore
+Ctrl-C and end with this process (`castor_casadi.interrupts.init_worker`); an error in the block ends
+them at once. A context manager. (`castor_casadi.studies.figures.FigureQueue` is `study`'s own queue
+with its progress steps.)
+"""
+from __future__ import annotations
+
+import sys
+
+
+def default_workers() -> int:
+    """1 on two or more cores, else 0 (draw here). One worker, not two: the main job's report is about
+    3.5 s of CPU of figures (with the worker's start-up) against 3.5 s of numbers in the main process,
+    so one worker keeps both cores busy; a second adds its own start-up (about 1.5 s of CPU: the
+    interpreter, numpy, CasADi, matplotlib) and saves nothing on two cores (measured: main process 3.3 s,
+    one worker 3.4 s; with two workers 4.2 s and 5.1 s of CPU)."""
+    from .steady.kernels import default_threads
+    return 1 if default_threads() > 1 else 0
+
+
+def warm_up() -> None:
+    """Import matplotlib and load its fonts (a worker's first job)."""
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(1, 1))
+    fig.text(0.5, 0.5, r"$F_P$ φ")
+    fig.savefig(io.BytesIO(), format="png", dpi=10)
+
+
+class Workers:
+    """``n`` spawned figure processes (module docstring)."""
+
+    def __init__(self, n: int):
+        self.pool, self.jobs = None, []
+        if n > 0:
+            import multiprocessing
+            import os
+            from concurrent.futures import ProcessPoolExecutor
+
+            from .interrupts import children_ignore_sigint, init_worker
+            try:
+                with children_ignore_sigint():
+                    self.pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
+                                                    initializer=init_worker, initargs=(os.getpid(),))
+                    for _ in range(n):          # every worker spawned now, warming up while we compute
+                        self.pool.submit(warm_up)
+            except BaseException:
+                self.close(kill=True)
+                raise
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, *exc):
+        self.close(kill=exc_type is not None)
+        return False
+
+    def close(self, kill: bool = False) -> None:
+        if self.pool is not None:
+            if kill:
+                for process in list(getattr(self.pool, "_processes", {}).values()):
+                    process.kill()
+            self.pool.shutdown(wait=True, cancel_futures=True)
+            self.pool = None
+
+    def submit(self, function, *args) -> None:
+        future = None
+        if self.pool is not None:
+            from concurrent.futures.process import BrokenProcessPool
+            try:
+                future = self.pool.submit(function, *args)
+            except BrokenProcessPool:
+                self._broken()
+        self.jobs.append((function, args, future, None if future is not None else function(*args)))
+
+    def _broken(self) -> None:
+        print("castor_casadi: a figure process failed; drawing the figures in this process", file=sys.stderr)
+        self.close()
+
+    def wait(self) -> list:
+        """The results of every submitted function, in order, once all have run (a worker's exception is
+        raised here)."""
+        from concurrent.futures.process import BrokenProcessPool
+        results = []
+        for function, args, future, result in self.jobs:
+            if future is not None:
+                try:
+                    result = future.result()
+                except BrokenProcessPool:
+                    if self.pool is not None:
+                        self._broken()
+                    result = function(*args)
+            results.append(result)
+        self.jobs = []
+        return results

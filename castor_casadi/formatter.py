@@ -8,7 +8,8 @@ text as literal pieces and fields, each field a column of float64 values and a k
   ``1e+16``, ``-0.0``); NaN gives the field's ``nan`` text (``null`` for b_P), other non-finite values
   are refused before anything is written;
 - ``G12``: ``"%.12g" % x`` (the CSV writer's form, that of ``np.savetxt(fmt="%.12g")``);
-- ``FIXED``: ``"%W.Pf"`` (the printed table); NaN gives ``nan``;
+- ``FIXED``, ``EXP``: ``"%W.Pf"``, ``"%W.Pe"`` (the printed table; the C library's `snprintf`); NaN gives
+  ``nan``;
 - ``TEXT``: a code column (whole numbers) indexing the field's ``texts`` (branch names, ``true``/``false``,
   a point's warnings as JSON).
 
@@ -33,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-REPR, G12, FIXED, TEXT = 1, 2, 3, 4
+REPR, G12, FIXED, TEXT, EXP = 1, 2, 3, 4, 5
 #: the most bytes one formatted number may take (REPR and G12: at most 24; FIXED: see `_bound`)
 _NUMBER = 32
 
@@ -277,7 +278,7 @@ long castor_format_rows(long n, int nf, const int *kind, const int *width, const
             } else if (kind[f] == 2) {
                 k = g12_of(x, out + pos);
             } else {
-                int w = snprintf(out + pos, cap - pos, "%*.*f", width[f], prec[f], x);
+                int w = snprintf(out + pos, cap - pos, kind[f] == 5 ? "%*.*e" : "%*.*f", width[f], prec[f], x);
                 if (w < 0 || w + tail_len >= cap - pos) { *used = row; return r; }
                 k = w;
             }
@@ -445,7 +446,7 @@ def _python_rows(t: Template, start: int, stop: int) -> str:
             return repr(float(x))
         if f.kind == G12:
             return "%.12g" % x
-        return "%*.*f" % (f.width, f.prec, x)
+        return ("%*.*e" if f.kind == EXP else "%*.*f") % (f.width, f.prec, x)
     columns = [np.asarray(f.column(start, stop) if callable(f.column) else f.column[start:stop]).tolist()
                for f in t.fields]
     out = []

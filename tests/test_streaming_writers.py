@@ -72,8 +72,12 @@ def test_texts_nan_and_repeated_fields():
 def sweeps():
     """Sweeps with mixed flags (turning centre inside the wheelbase, ill-conditioned b_P, both at once),
     negative zeros (kappa = 0) and, for four_wheel, leading castors."""
+    from castor_casadi.chair import builtin
+    soft = builtin("four_wheel").with_(**{"f1.k_lat": 5e4, "f1.m_f": 0.5, "f1.m_w": 0.3, "f2.C_alpha": 2000,
+                                          "f2.m_f": 0.5, "f2.m_w": 0.3})
     return {"thesis": steady.sweep("thesis", kappa=np.linspace(-8, 8, 801), branch="any"),
-            "four_wheel": steady.sweep("four_wheel", kappa=np.linspace(-8, 8, 401), branch="leading")}
+            "four_wheel": steady.sweep("four_wheel", kappa=np.linspace(-8, 8, 401), branch="leading"),
+            "compliant": steady.sweep(soft, kappa=np.linspace(-1, 1, 9))}   # castors that slip or give
 
 
 def _old_json(out) -> str:
@@ -91,10 +95,13 @@ class _Writes(io.StringIO):
         return super().write(s)
 
 
-@pytest.mark.parametrize("name", ["thesis", "four_wheel"])
+@pytest.mark.parametrize("name", ["thesis", "four_wheel", "compliant"])
 def test_json_lines_and_table_are_the_bytes_of_the_non_streaming_writer(sweeps, name):
     out = sweeps[name]
-    assert np.count_nonzero(out["flags"]) > 0 and len(np.unique(out["flags"])) >= 3   # mixed flags
+    if name != "compliant":
+        assert np.count_nonzero(out["flags"]) > 0 and len(np.unique(out["flags"])) >= 3   # mixed flags
+    else:
+        assert '"alpha": ' in _old_json(out) and "f1.alpha" in presentation(out.target).header()[1]
     n = out["F_P"].size
     old = _old_json(out)
     assert (": -0.0," in old or name != "thesis") and "e-1" in old       # negative zeros, small exponents
@@ -144,7 +151,7 @@ def _old_csv(header, data, comments) -> str:
     return buf.getvalue()
 
 
-@pytest.mark.parametrize("name", ["thesis", "four_wheel"])
+@pytest.mark.parametrize("name", ["thesis", "four_wheel", "compliant"])
 def test_csv_is_the_bytes_of_savetxt(sweeps, name, tmp_path):
     out = sweeps[name]
     head, columns, comments = presentation(out.target).csv(out, "any", "multibody")
@@ -153,7 +160,8 @@ def test_csv_is_the_bytes_of_savetxt(sweeps, name, tmp_path):
     rows = np.column_stack([np.asarray(c, float) for c in columns])
     assert write_csv(tmp_path / "r.csv", head, rows, comments).read_text() == path.read_text()   # rows alike
     bad = [c.astype(float) for c in columns]
-    bad[3][17] = np.nan
-    with pytest.raises(NonFiniteResultError, match=re.escape(f"row 17, column {head[3]!r}")):
+    bad[3][7] = np.nan
+    bad[5][7:] = np.inf                                   # the first in row order: row 7, column 3
+    with pytest.raises(NonFiniteResultError, match=re.escape(f"row 7, column {head[3]!r}")):
         write_csv(tmp_path / "n.csv", head, bad, comments)
     assert not (tmp_path / "n.csv").exists()              # nothing written (checked before the file opens)

@@ -82,7 +82,7 @@ def _summary(flags) -> None:
 
 def run(args) -> int:
     from .. import steady
-    from ..steady.table import _UNITS, CHUNK_ROWS, json_template, presentation
+    from ..steady.table import CHUNK_ROWS, json_template, presentation
     t = steady.target(design_of_args(args))                 # the library routes the chair
     kappa = _curvatures(args, t.kappa)
     options = dict(branch=args.branch, swivel=args.swivel)
@@ -110,7 +110,7 @@ def run(args) -> int:
             head, tail = [], []
         else:
             view = presentation(t)
-            template, head, tail = view.row_template(out), view.header(), [_UNITS]
+            template, head, tail = view.row_template(out), view.header(), [view.footer()]
         sys.stdout.write("".join(line + "\n" for line in head))
         formatter.write(sys.stdout, template, kappa.size, CHUNK_ROWS)
         sys.stdout.write("".join(line + "\n" for line in tail))

@@ -201,8 +201,10 @@ class SweepResult(dict):
     def warnings(self, indices) -> list:
         """The warnings of the points ``indices`` (each as ``state(i).warnings``; their outputs gathered at
         once, no result objects built: a writer's flagged points)."""
-        t, opts, O, base, varying, no_stable = self._context
         indices = np.asarray(indices, np.intp)
+        if self._states is not None:
+            return [self._states[int(i)].warnings for i in indices]
+        t, opts, O, base, varying, no_stable = self._context
         outputs, unstable = O[:, indices].T.tolist(), no_stable[indices].tolist()
         rows = {r: v[indices].tolist() for r, v in varying.items()}
         found = []

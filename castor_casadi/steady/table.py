@@ -88,7 +88,8 @@ def json_template(out, provenance: dict):
     from .. import formatter as F
     t = out.target
     castors, wheels = t.castors, t.wheels
-    castor_keys = [k for k in CASTOR_JSON_KEYS if k != "name"]
+    extra = COMPLIANT_KEYS if t.compliant else ()           # castors that slip or give: alpha, y_D
+    castor_keys = [k for k in CASTOR_JSON_KEYS if k != "name"] + list(extra)
     flags = out["flags"]
 
     def warnings(start, stop):
@@ -99,7 +100,7 @@ def json_template(out, provenance: dict):
         return codes
     chair = {k: _Column(out[k], nan="null" if k == "b_P" else None) for k in CHAIR_JSON_KEYS if k != "branch"}
     chair["branch"] = _Column(_branch_codes(out, castors), texts=('"leading"', '"trailing"', '"mixed"'))
-    point = {k: _Column(out[f"{castors[0]}.{k}"]) for k in ONE_CASTOR_KEYS} if len(castors) == 1 else {}
+    point = {k: _Column(out[f"{castors[0]}.{k}"]) for k in ONE_CASTOR_KEYS + extra} if len(castors) == 1 else {}
     point |= {k: chair[k] for k in CHAIR_JSON_KEYS}
     pose = [k for k in ("z_B", "zeta_y", "zeta_x") if k in out]
     if pose:
@@ -209,8 +210,12 @@ class _Thesis:
         yield _UNITS
 
     def header(self) -> list:
-        return [f"{'kappa':>8} {'delta':>10} {'F_t':>10} {'F_P':>10} {'M_prime_P':>10} {'b_P':>9} {'M_P':>9}  "
-                "branch    stable  warnings"]
+        """The lines of `lines` before the rows."""
+        return list(self.lines((), ()))[:-1]
+
+    def footer(self) -> str:
+        """The line of `lines` after the rows."""
+        return list(self.lines((), ()))[-1]
 
     def row_template(self, out):
         """The rows of `lines` for a sweep ``out`` (a `formatter.Template`: the same text)."""
@@ -293,11 +298,7 @@ class _Chair:
                    f"{'yes' if p['stable'] else 'no':<6}  {castors}  {len(p['warnings'])}")
         yield _UNITS.replace(" (docs", ", alpha rad, y_D m (docs") if extra else _UNITS
 
-    def header(self) -> list:
-        names = self.t.castors
-        return [f"chair {self.t.name}: castors {', '.join(names)}",
-                f"{'kappa':>8} {'F_P':>10} {'M_prime_P':>10} {'b_P':>9} {'M_P':>9} stable  "
-                + " ".join(f"{c + '.delta':>10} {c + '.F_t':>10} {'branch':<8}" for c in names) + "  warnings"]
+    header, footer = _Thesis.header, _Thesis.footer
 
     def row_template(self, out):
         """The rows of `lines` for a sweep ``out`` (a `formatter.Template`: the same text)."""
@@ -311,7 +312,9 @@ class _Chair:
             branch = F.Field(" ", F.TEXT, None)
             branch.column = _string_codes(out[f"{c}.branch"], branch, lambda b: f"{b:<8}")
             fields += [F.Field("  " if i == 0 else " ", F.FIXED, out[f"{c}.delta"], 10, 6),
-                       F.Field(" ", F.FIXED, out[f"{c}.F_t"], 10, 4), branch]
+                       F.Field(" ", F.FIXED, out[f"{c}.F_t"], 10, 4)]
+            fields += [F.Field(" ", F.EXP, out[f"{c}.{k}"], 12, 4) for k in self.compliant]
+            fields.append(branch)
         return F.Template(fields + [_warning_count_field(out)], "\n")
 
 

@@ -234,6 +234,7 @@ def test_report_is_written_whole_or_not_at_all(summary, tmp_path, monkeypatch):
     assert not (tmp_path / "out").exists() and list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.heavy                                  # a spawned worker process draws every figure again
 def test_figures_drawn_by_a_worker_process_are_the_same_files(summary, written, tmp_path):
     """Issue 23 item 4: with a figure worker (castor_casadi.figure_workers) the report's files are those
     drawn in this process, byte for byte, and DESIGN.md differs only in its timings."""

@@ -29,6 +29,7 @@ def test_every_drawing_command_takes_no_plot(command):
     assert build_parser(command).parse_args([*argv, "--no-plot"]).no_plot is True
 
 
+@pytest.mark.heavy                                  # whole commands in subprocesses
 @pytest.mark.parametrize("args, files", [
     (["bicycle", "--speeds", "0:10:11"], ["bicycle.csv"]),
     (["stability", "--speeds", "0.5:1.5:3", "--trails", "0.03:0.06:2", "--mass-scales", "0.5:1:2"],

@@ -120,6 +120,7 @@ def test_the_program_ends_without_finalising_only_after_success(tmp_path):
     assert main(["steady", "--r-turn", "2", "--json"]) == 0          # in-process: returns
 
 
+@pytest.mark.heavy                                  # (its warm-up run compiles the six castors' kernels when cold)
 @pytest.mark.skipif(backend.backend() == "vm" or backend.compiler() is None,
                     reason="without compiled kernels a sweep builds the symbolic model (VM backend)")
 def test_a_warm_steady_sweep_of_six_castors_builds_no_symbolic_model():

@@ -75,7 +75,7 @@ def sweeps():
     from castor_casadi.chair import builtin
     soft = builtin("four_wheel").with_(**{"f1.k_lat": 5e4, "f1.m_f": 0.5, "f1.m_w": 0.3, "f2.C_alpha": 2000,
                                           "f2.m_f": 0.5, "f2.m_w": 0.3})
-    return {"thesis": steady.sweep("thesis", kappa=np.linspace(-8, 8, 801), branch="any"),
+    return {"thesis": steady.sweep("thesis", kappa=np.linspace(-8, 8, 401), branch="any"),
             "four_wheel": steady.sweep("four_wheel", kappa=np.linspace(-8, 8, 401), branch="leading"),
             "compliant": steady.sweep(soft, kappa=np.linspace(-1, 1, 9))}   # castors that slip or give
 

@@ -41,7 +41,7 @@ def numbers(tree):
 
 
 def test_the_bench_six_castor_chair_is_the_tests():
-    from castor_casadi.benchmark_process import SIX_CASTOR_TOML
+    from castor_casadi.bench.process import SIX_CASTOR_TOML
     assert SIX_CASTOR_TOML == (ROOT / "tests" / "data" / "six_castor.toml").read_text()
 
 

@@ -183,7 +183,7 @@ def bench_warm_runs(repeat: int, main_job: bool = True) -> dict:
     process and its figure worker), with its time on two idle cores from CPU times: the longer of the
     main process's own CPU and half of all the CPU (process + worker); not with ``main_job`` False
     (--quick: on a cold cache its warm-up run would compile the design NLP, a minute of CPU)."""
-    from .benchmarks import fmt
+    from .suite import fmt
     print(f"Warm whole processes (issue 23; medians of {repeat} runs after one warm-up)")
     r = {}
     with tempfile.TemporaryDirectory(prefix="castor_warm_") as tmp:

@@ -325,10 +325,10 @@ def bench_writers(repeat: int, n: int) -> dict:
     outputs (tracemalloc: their chunk, not the sweep)."""
     import tracemalloc
 
-    from . import formatter, steady
-    from .output import write_csv
-    from .provenance import info
-    from .steady.table import CHUNK_ROWS, json_template, presentation
+    from .. import formatter, steady
+    from ..output import write_csv
+    from ..provenance import info
+    from ..steady.table import CHUNK_ROWS, json_template, presentation
     t = steady.target(Parameters())
     kappa = np.linspace(-1.0, 1.0, n)
     steady.sweep(t, kappa=kappa[:1000], threads=1)            # kernels loaded

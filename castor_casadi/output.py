@@ -26,7 +26,7 @@ def write_csv(path, header, data, comments=()) -> Path | str:
     result columns: never stacked into one array). Written a chunk of rows at a time (`formatter`:
     compiled where a compiler is), into the one writer's temporary file, renamed when whole
     (`io.open_output`)."""
-    from . import formatter
+    from .compiled import formatter
     if isinstance(data, (list, tuple)) and data and all(isinstance(c, np.ndarray) and c.ndim == 1
                                                          for c in data):
         columns = [np.asarray(c) for c in data]

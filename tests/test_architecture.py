@@ -45,6 +45,8 @@ MODULE_LEVEL_ONLY_IN = {"matplotlib": (), "bokeh": ("explore",), "panel": ("expl
 MAX_TOP_LEVEL = 20
 #: the imports up a layer that docs/architecture.md names as known exceptions: (module, room) -> why
 KNOWN_UPWARD = {
+    ("castor_casadi.output", "compiled"): "the CSV writer formats its rows with the compiled formatter "
+    "(compiled.formatter, imported inside write_csv)",
     ("castor_casadi.steady.compliant", "stability"): "the compliant castors' steady state is refined on "
     "stability.linear's constraint-mode model and linearisation (inside the functions that need them)",
 }

@@ -236,9 +236,9 @@ def test_report_is_written_whole_or_not_at_all(summary, tmp_path, monkeypatch):
 
 @pytest.mark.heavy                                  # a spawned worker process draws every figure again
 def test_figures_drawn_by_a_worker_process_are_the_same_files(summary, written, tmp_path):
-    """Issue 23 item 4: with a figure worker (castor_casadi.figure_workers) the report's files are those
+    """Issue 23 item 4: with a figure worker (castor_casadi.design.figure_workers) the report's files are those
     drawn in this process, byte for byte, and DESIGN.md differs only in its timings."""
-    from castor_casadi.figure_workers import Workers
+    from castor_casadi.design.figure_workers import Workers
     out = tmp_path / "out"
     with Workers(1) as workers:
         assert workers.pool is not None

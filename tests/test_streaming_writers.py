@@ -13,7 +13,7 @@ import struct
 import numpy as np
 import pytest
 
-from castor_casadi import formatter as F
+from castor_casadi.compiled import formatter as F
 from castor_casadi import steady
 from castor_casadi.commands.common import dumps
 from castor_casadi.output import NonFiniteResultError, comment_block, write_csv

@@ -325,7 +325,8 @@ def bench_writers(repeat: int, n: int) -> dict:
     outputs (tracemalloc: their chunk, not the sweep)."""
     import tracemalloc
 
-    from .. import formatter, steady
+    from .. import steady
+    from ..compiled import formatter
     from ..output import write_csv
     from ..provenance import info
     from ..steady.table import CHUNK_ROWS, json_template, presentation

@@ -84,7 +84,7 @@ def options_from_args(args) -> dict:
 def run(args) -> int:
     import time
 
-    from ..figure_workers import Workers, default_workers
+    from ..design.figure_workers import Workers, default_workers
     from ..io import check_folder
     check_folder(args.out)                         # before the solve, not after it
     # the main job's report draws its figures in worker processes, spawned now: they import matplotlib

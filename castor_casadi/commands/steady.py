@@ -102,7 +102,7 @@ def run(args) -> int:
         if write_csv(args.csv, *presentation(t).csv(out, args.branch, args.swivel)) != "-":
             print(f"wrote {args.csv}")
     else:
-        from .. import formatter
+        from ..compiled import formatter
         from ..provenance import info
         if args.json:                            # JSON lines and the table: a chunk of rows at a time
             template = json_template(out, info())

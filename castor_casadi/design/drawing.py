@@ -83,7 +83,7 @@ def draw_castor(summary, name: str, out_dir) -> list[Path]:
 
 def write_drawings(summary, out_dir, workers=None) -> list[Path]:
     """``castor_NAME.svg`` and ``.pdf`` of every modified castor into ``out_dir`` (created); with
-    ``workers`` (`castor_casadi.figure_workers.Workers`) only submitted, as `figures.write_figures`."""
+    ``workers`` (`castor_casadi.design.figure_workers.Workers`) only submitted, as `figures.write_figures`."""
     if workers is None:
         return [path for c in summary.modified for path in draw_castor(summary, c, out_dir)]
     for c in summary.modified:

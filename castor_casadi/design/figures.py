@@ -379,7 +379,7 @@ _TOGETHER = (("moment_curves", "push_lines"),)
 
 def write_figures(summary: DesignSummary, out_dir, fmt: str = "png", dpi: int = 100, workers=None) -> dict:
     """All figures of the report into ``out_dir``: stem -> Path, in the order of `figure_stems`. With
-    ``workers`` (`castor_casadi.figure_workers.Workers`) they are only submitted: the files exist once
+    ``workers`` (`castor_casadi.design.figure_workers.Workers`) they are only submitted: the files exist once
     ``workers.wait()`` returns."""
     if fmt not in FORMATS:
         raise ValueError(f"fmt = {fmt!r}; allowed: {', '.join(FORMATS)}")

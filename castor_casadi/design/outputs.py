@@ -65,7 +65,7 @@ def optimum_text(res) -> str:
 def write(res, out, report: bool = True, save=None, workers=None, before_report=None) -> list[str]:
     """Write a verified result's files into ``out`` (and the optimum also to ``save``; "-": standard output):
     the optimum first, then (``report``) DESIGN.md with its figures, drawn by ``workers`` where given
-    (`castor_casadi.figure_workers.Workers`); ``before_report()`` runs between the two (the command prints
+    (`castor_casadi.design.figure_workers.Workers`); ``before_report()`` runs between the two (the command prints
     its result there). Returns the paths written, optimum.toml first."""
     from ..output import save_figure, write_toml
     out = Path(out)

@@ -220,7 +220,7 @@ def write_design_report(summary: DesignSummary, out_dir, fmt: str = "png", n_mc:
                         seed: int = 20240909, distribution: str = "uniform", workers=None) -> list[Path]:
     """DESIGN.md, figures/ and design.toml into ``out_dir``, whole or not at all; returns their paths (in
     ``out_dir``). Raises ReportError when the summary disagrees with the root solve. With ``workers``
-    (`castor_casadi.figure_workers.Workers`) the figures and drawings are drawn there, while this process
+    (`castor_casadi.design.figure_workers.Workers`) the figures and drawings are drawn there, while this process
     computes the report's numbers."""
     t = {}
     clock = (time.perf_counter(), time.process_time())

@@ -85,7 +85,7 @@ def json_template(out, provenance: dict):
     """The JSON lines of a sweep's points (`json_points`, each with ``provenance`` last, as
     `commands.common.dumps` writes it) as a `formatter.Template`: the same bytes, formatted a chunk
     of rows at a time (`write_json_lines`). A point's warnings come from its state where it is flagged."""
-    from .. import formatter as F
+    from ..compiled import formatter as F
     t = out.target
     castors, wheels = t.castors, t.wheels
     extra = COMPLIANT_KEYS if t.compliant else ()           # castors that slip or give: alpha, y_D
@@ -122,8 +122,7 @@ def json_template(out, provenance: dict):
 def _compose(obj, template) -> str:
     """Append the fields of JSON value ``obj`` (nested dicts and lists of constants and `_Column`s) to
     ``template``; returns the literal text after the last field."""
-    from .. import formatter as F
-    from ..commands.common import jsonable
+    from ..compiled import formatter as F
     text = ""
     if isinstance(obj, _Column):
         v = obj.values
@@ -151,7 +150,7 @@ def _compose(obj, template) -> str:
         for i, v in enumerate(obj):
             text = _glue(text + ("" if i == 0 else ", "), v, template)
         return text + "]"
-    return json.dumps(jsonable(obj))
+    return json.dumps(obj)                      # (constants: names, kinds, the provenance's strings)
 
 
 def _string_codes(values, field, text):
@@ -219,7 +218,7 @@ class _Thesis:
 
     def row_template(self, out):
         """The rows of `lines` for a sweep ``out`` (a `formatter.Template`: the same text)."""
-        from .. import formatter as F
+        from ..compiled import formatter as F
         c = self.castor
         fields = [F.Field("", F.FIXED, out["kappa"], 8, 4)]
         fields += [F.Field(" ", F.FIXED, out[k], 10, 6 if k.endswith(".delta") else 4)
@@ -232,13 +231,13 @@ class _Thesis:
 
 
 def _stable_field(out):
-    from .. import formatter as F
+    from ..compiled import formatter as F
     return F.Field(" ", F.TEXT, out["stable"], texts=(f"{'no':<6}", f"{'yes':<6}"))
 
 
 def _warning_count_field(out):
     """How many warnings each point has (its state's, where it is flagged; the table's last column)."""
-    from .. import formatter as F
+    from ..compiled import formatter as F
     flags = out["flags"]
 
     def counts(start, stop):
@@ -302,7 +301,7 @@ class _Chair:
 
     def row_template(self, out):
         """The rows of `lines` for a sweep ``out`` (a `formatter.Template`: the same text)."""
-        from .. import formatter as F
+        from ..compiled import formatter as F
         fields = [F.Field("", F.FIXED, out["kappa"], 8, 4), F.Field(" ", F.FIXED, out["F_P"], 10, 4),
                   F.Field(" ", F.FIXED, out["M_prime_P"], 10, 4),
                   F.Field(" ", F.FIXED, out["b_P"], 9, 4, nan=f"{'inf':>9}"), F.Field(" ", F.FIXED, out["M_P"], 9, 4),

@@ -21,7 +21,7 @@ def default_workers() -> int:
     so one worker keeps both cores busy; a second adds its own start-up (about 1.5 s of CPU: the
     interpreter, numpy, CasADi, matplotlib) and saves nothing on two cores (measured: main process 3.3 s,
     one worker 3.4 s; with two workers 4.2 s and 5.1 s of CPU)."""
-    from .steady.kernels import default_threads
+    from ..steady.kernels import default_threads
     return 1 if default_threads() > 1 else 0
 
 
@@ -47,7 +47,7 @@ class Workers:
             import os
             from concurrent.futures import ProcessPoolExecutor
 
-            from .interrupts import children_ignore_sigint, init_worker
+            from ..interrupts import children_ignore_sigint, init_worker
             try:
                 with children_ignore_sigint():
                     self.pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),

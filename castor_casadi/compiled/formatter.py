@@ -339,8 +339,8 @@ def _library():
     cache refuses it (then Python's formatting writes the same text)."""
     import subprocess                            # (only a build runs the compiler)
 
-    from .compiled import backend
-    from .compiled.cache import UnsafeCache, hash_record, load_verified, private_dir, record_path, write_private
+    from . import backend
+    from .cache import UnsafeCache, hash_record, load_verified, private_dir, record_path, write_private
     if backend.backend() == "vm" or backend.compiler() is None:
         return None
     command = [*backend.compiler(), *backend.cflags()]

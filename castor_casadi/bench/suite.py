@@ -53,8 +53,8 @@ GOALS = {"sweep_over_kernel": (1.25, "x"), "sweep_bytes_per_point": (200.0, "B")
          "warm_steady_six_castor_over_thesis_cpu": (3.0, "x (CPU, the thesis chair's same run)"),
          "json_writer_over_solve": (5.0, "x (CPU per point, the sweep on one thread)"),
          "csv_writer_over_solve": (2.0, "x (CPU per point, the sweep on one thread)"),
-         "main_job_warm_2_cores_s": (5.0, "s (on two idle cores from CPU times: the longer of the main process's "
-                                          "CPU and half of all the CPU with the figure worker)")}
+         "main_job_warm_s": (5.0, "s (wall time of the whole process, median: on an idle machine; a loaded one "
+                                  "adds its other jobs, see main_job_warm_2_cores_s among the times)")}
 
 
 def per_call(fn, repeat: int, min_time: float = 0.02) -> float:
@@ -499,8 +499,8 @@ def summary(r: dict) -> dict:
         times.update({k: v for k, v in warm.items() if k not in out})
         figures.update(warm_steady_six_castor_s=warm["warm_steady_six_castor_cpu_s"],
                        warm_steady_six_castor_over_thesis_cpu=warm["warm_steady_six_castor_over_thesis_cpu"])
-        if "main_job_warm_2_cores_s" in warm:
-            figures["main_job_warm_2_cores_s"] = warm["main_job_warm_2_cores_s"]
+        if "main_job_warm_s" in warm:
+            figures["main_job_warm_s"] = warm["main_job_warm_s"]
     wr = r["writers"]                        # issue 23 item 3
     out["json_writer_over_solve"] = figures["json_writer_over_solve"] = wr["json_writer_over_solve"]
     out["csv_writer_over_solve"] = figures["csv_writer_over_solve"] = wr["csv_writer_over_solve"]

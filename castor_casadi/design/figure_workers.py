@@ -37,26 +37,45 @@ def warm_up() -> None:
     fig.savefig(io.BytesIO(), format="png", dpi=10)
 
 
+def spawn_pool(n: int, warm_up_job):
+    """A pool of ``n`` spawned processes that ignore Ctrl-C and end with this process
+    (`castor_casadi.interrupts.init_worker`), every one started now on ``warm_up_job`` (they would start
+    on demand), so that they warm up while this process computes. A Ctrl-C or error while they start
+    ends them at once and is raised."""
+    import multiprocessing
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..interrupts import children_ignore_sigint, init_worker
+    pool = None
+    try:
+        with children_ignore_sigint():
+            pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
+                                       initializer=init_worker, initargs=(os.getpid(),))
+            for _ in range(n):
+                pool.submit(warm_up_job)
+    except BaseException:                        # a Ctrl-C delivered as the block ends
+        if pool is not None:
+            close_pool(pool, kill=True)
+        raise
+    return pool
+
+
+def close_pool(pool, kill: bool = False) -> None:
+    """Shut a `spawn_pool` down; ``kill``: end its processes at once (an error or Ctrl-C here)."""
+    if kill:
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.kill()
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
 class Workers:
     """``n`` spawned figure processes (module docstring)."""
 
     def __init__(self, n: int):
         self.pool, self.jobs = None, []
         if n > 0:
-            import multiprocessing
-            import os
-            from concurrent.futures import ProcessPoolExecutor
-
-            from ..interrupts import children_ignore_sigint, init_worker
-            try:
-                with children_ignore_sigint():
-                    self.pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
-                                                    initializer=init_worker, initargs=(os.getpid(),))
-                    for _ in range(n):          # every worker spawned now, warming up while we compute
-                        self.pool.submit(warm_up)
-            except BaseException:
-                self.close(kill=True)
-                raise
+            self.pool = spawn_pool(n, warm_up)
 
     def __enter__(self):
         return self
@@ -67,10 +86,7 @@ class Workers:
 
     def close(self, kill: bool = False) -> None:
         if self.pool is not None:
-            if kill:
-                for process in list(getattr(self.pool, "_processes", {}).values()):
-                    process.kill()
-            self.pool.shutdown(wait=True, cancel_futures=True)
+            close_pool(self.pool, kill)
             self.pool = None
 
     def submit(self, function, *args) -> None:

@@ -374,20 +374,8 @@ class FigureQueue:
         self.out, self.work, self.jobs, self.pool = Path(out), work, [], None
         self.formats = tuple(formats)
         if workers > 0:
-            import multiprocessing
-            import os
-            from concurrent.futures import ProcessPoolExecutor
-
-            from ..interrupts import children_ignore_sigint, init_worker
-            try:                                     # workers ignore Ctrl-C and die with this process
-                with children_ignore_sigint():
-                    self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                                                    initializer=init_worker, initargs=(os.getpid(),))
-                    for _ in range(workers):         # spawns every worker now (they start on demand)
-                        self.pool.submit(_warm_up)
-            except BaseException:                    # a Ctrl-C delivered as the block ends
-                self._close(kill=True)
-                raise
+            from ..design.figure_workers import spawn_pool
+            self.pool = spawn_pool(workers, _warm_up)        # workers ignore Ctrl-C, die with this process
 
     def __enter__(self):
         return self
@@ -399,10 +387,8 @@ class FigureQueue:
     def _close(self, kill: bool = False):
         """Shut the pool down; ``kill``: end the workers at once (an error or Ctrl-C in this process)."""
         if self.pool is not None:
-            if kill:
-                for process in list(getattr(self.pool, "_processes", {}).values()):
-                    process.kill()
-            self.pool.shutdown(wait=True, cancel_futures=True)
+            from ..design.figure_workers import close_pool
+            close_pool(self.pool, kill)
             self.pool = None
 
     def _render_here(self, job):

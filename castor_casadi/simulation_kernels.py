@@ -66,7 +66,8 @@ def build(name: str, structure, caregiver: str, rolling: str, method: str) -> fu
                                                              m["violation"](q, qd, m.p), T + V],
                           ["q", "qd", "p"], list(OUT), {"cse": True})
     functions = {"ode": ode, "jac_ode": _jacobian(m, ode), "outputs": outputs,
-                 **{k: _renamed(m[k], f"{name}_{k}") for k in ("project_q_step", "project_qd", "initial_guess")}}
+                 **{k: function_cache.renamed(m[k], f"{name}_{k}")
+                    for k in ("project_q_step", "project_qd", "initial_guess")}}
     names = {c: {k: m.name(k, c) for k in CASTOR_ENTRIES if _has_entry(m, k, c)} for c in m.castors}
     planar = {e.name for e in (Q["x_B"], Q["y_B"], Q["zeta_z"])}
     settling = [e.name for part in m.system.parts if part.name in ("body", "axle")
@@ -117,11 +118,6 @@ def _has_entry(m, kind: str, castor: str) -> bool:
     except KeyError:
         return False
     return True
-
-
-def _renamed(f: ca.Function, name: str) -> ca.Function:
-    ins = [ca.SX.sym(f.name_in(i), f.sparsity_in(i)) for i in range(f.n_in())]
-    return ca.Function(name, ins, f.call(ins), f.name_in(), f.name_out(), {"cse": True})
 
 
 def _layout_data(layout: Layout) -> dict:

@@ -135,3 +135,19 @@ def test_a_warm_steady_sweep_of_six_castors_builds_no_symbolic_model():
     lines = probe["out"].splitlines()
     assert lines[0] == "chair six_castor: castors f1, f2, f3, f4, f5, f6" and len(lines) == 2 + 130 + 1
     assert lines[2].split()[0] == "0.0000" and lines[-2].split()[0] == "1.0000"
+
+
+@pytest.mark.skipif(backend.backend() == "vm" or backend.compiler() is None,
+                    reason="without compiled Functions a linearisation builds the symbolic model (VM backend)")
+def test_a_warm_stability_run_builds_no_symbolic_model(tmp_path):
+    """The linearisations of hands-off stability and of flutter (the free chair, the chair held on its path;
+    realistic castors with tyres that slip and sprung mounts) are found by chair structure and options
+    (stability.linear, function_cache.cached_set): a warm `stability` run builds no model (model.builds)
+    and still finds the flutter speed its sweep brackets."""
+    probe = _imported("stability", "--speeds", "0.2:3:8", "--trails", "0.03:0.06:2", "--mass-scales", "1:2:2",
+                      "--tyres", "realistic", "--json", "--no-plot", "--out", str(tmp_path / "out"))
+    assert probe["status"] == 0 and "castor_casadi.stability.linear" in probe["modules"]
+    assert probe["model_builds"] == 0
+    assert "castor_casadi.model" not in probe["modules"]
+    result = json.loads(probe["out"])
+    assert result["tyres"] == "realistic" and result["flutter_speeds"], sorted(result)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 from ..parameters import check_value, metadata
 from .chair import CASTOR_ENTRIES, COMPLIANCE_ENTRIES, PLAIN, WHEEL_ENTRIES, suggest
@@ -15,9 +16,15 @@ THESIS_GROUPS = ("P_f", "r_r", "b_r1")
 
 def component_params(c) -> dict:
     """parameter -> metadata of a castor or fixed wheel (its fields, then its support's p entries)."""
-    fields = CASTOR_ENTRIES + COMPLIANCE_ENTRIES if isinstance(c, Castor) else WHEEL_ENTRIES
-    out = {f: field_meta(type(c), f) for f in fields}
-    return out | {e: field_meta(type(c.support), attr) for e, attr in c.support.ENTRIES.items()}
+    return dict(_params(type(c), type(c.support)))
+
+
+@functools.lru_cache(maxsize=None)
+def _params(kind, support) -> dict:
+    """`component_params` of a component class and support class (the same for every chair: built once)."""
+    fields = CASTOR_ENTRIES + COMPLIANCE_ENTRIES if issubclass(kind, Castor) else WHEEL_ENTRIES
+    out = {f: field_meta(kind, f) for f in fields}
+    return out | {e: field_meta(support, attr) for e, attr in support.ENTRIES.items()}
 
 
 def plain_names(chair) -> list:

@@ -9,6 +9,7 @@ parameter (``NAME.PARAM`` for a named castor or wheel), the value, its unit and 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import re
 from dataclasses import MISSING, dataclass, field
@@ -96,7 +97,9 @@ def number_fields(cls) -> tuple:
     return tuple(f for f in dataclasses.fields(cls) if "unit" in f.metadata)
 
 
+@functools.lru_cache(maxsize=None)
 def field_meta(cls, name: str) -> dict:
+    """The metadata of field ``name`` of dataclass ``cls`` (read-only; looked up once per class and name)."""
     return next(f.metadata for f in dataclasses.fields(cls) if f.name == name)
 
 

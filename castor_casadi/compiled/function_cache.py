@@ -162,6 +162,12 @@ def model_key(structure=None, *options) -> str:
 _sets: dict = {}
 
 
+def renamed(f: ca.Function, name: str) -> ca.Function:
+    """``f`` as a Function called ``name`` (a unique C symbol in a set: ``NAME_<short name>``)."""
+    ins = [ca.SX.sym(f.name_in(i), f.sparsity_in(i)) for i in range(f.n_in())]
+    return ca.Function(name, ins, f.call(ins), f.name_in(), f.name_out(), {"cse": True})
+
+
 def cached_set(name: str, build) -> FunctionSet:
     """The FunctionSet `name` of this model version: loaded from the index entry and library an earlier
     process wrote, else ``build()`` (a FunctionSet of Functions not yet compiled, with names unique in the

@@ -108,12 +108,87 @@ class OperatingPoint:
     b_P: float
 
 
+@dataclass(frozen=True)
+class ModelNames:
+    """The entry names a linearisation reads from its model (`castor_casadi.model.Model`): the q, p, lambda
+    and reactions layouts' names, the castors with their entry suffixes and the number of holonomic rows.
+    Saved beside its compiled Functions (`ChairLinearisation`), so that a warm process needs no model."""
+    q: tuple
+    p: tuple
+    lam: tuple
+    reactions: tuple
+    castors: tuple
+    suffixes: tuple
+    n_h: int
+
+    @classmethod
+    def of(cls, m) -> "ModelNames":
+        return cls(*(tuple(m.layouts[k].names) for k in ("q", "p", "lambda", "reactions")), tuple(m.castors),
+                   tuple(m.binding.suffix(c) for c in m.castors), m.system.n_h)
+
+    @classmethod
+    def from_json(cls, data: dict) -> "ModelNames":
+        return cls(**{k: (v if k == "n_h" else tuple(v)) for k, v in data.items()})
+
+    def as_json(self) -> dict:
+        return {k: (v if k == "n_h" else list(v)) for k, v in self.__dict__.items()}
+
+    def suffix(self, castor: str) -> str:
+        return self.suffixes[self.castors.index(castor)]
+
+    def name(self, kind: str, castor: str) -> str:
+        """A castor's entry ``kind`` (``delta_f2``; ``delta`` for a chair with one castor), as `Model.name`."""
+        return kind + self.suffix(castor)
+
+
+def _set_name(structure, caregiver: str, method: str, frame: str) -> str:
+    """The name of a linearisation's FunctionSet (function_cache.cached_set) and the prefix of its C symbols."""
+    from ..compiled.function_cache import model_key
+    return f"lin_{model_key(structure, caregiver, method, frame)}"
+
+
+def _frame_equations(m, frame: str) -> ConstrainedEquations:
+    return body_frame(m) if frame == "body" else inertial_frame(m)
+
+
+def _build_set(name: str, structure, caregiver: str, method: str, frame: str):
+    """The Functions of a linearisation from the symbolic models (what `ChairLinearisation` compiles once per
+    model version; castor_casadi.compiled.function_cache): ``kkt``, ``lin`` (linearise.functions of the
+    frame's equations); ``C``, ``C_q`` of the model and ``rates_C``, ``rates_C_q`` of the constraint-mode
+    model (the steady rates); ``heading_stiffness`` (the row d2V / d zeta_z dq) and, for compliant castors,
+    ``slip`` (`_SlipRefinement`); and as data the models' `ModelNames` and the equations' state names."""
+    from ..compiled.function_cache import FunctionSet, renamed
+    from ..model import chair_model
+    from .linearise import functions
+    m = chair_model(structure, caregiver, "exact", method)
+    equations = _frame_equations(m, frame)
+    kkt, lin = functions(equations, f"{name}_")
+    rates = chair_model(structure, "constraint", "exact", method) if caregiver == "free" else m
+    out = {"kkt": kkt, "lin": lin} | {f"{prefix}{k}": renamed(model[k], f"{name}_{prefix}{k}")
+                                      for prefix, model in (("", m), ("rates_", rates)) for k in ("C", "C_q")}
+    V = m["energy"](m.q, m.qd, m.p)[1]
+    zeta = m.q[m.layouts["q"].index("zeta_z")]
+    out["heading_stiffness"] = ca.Function(f"{name}_heading_stiffness", [m.q, m.p],
+                                           [ca.jacobian(ca.gradient(V, zeta), m.q)], {"cse": True})
+    meta = {"model": ModelNames.of(m).as_json(), "rates": ModelNames.of(rates).as_json(),
+            "state_names": list(equations.state_names)}
+    compliances = {c: structure.compliance(c) for c in m.castors} if hasattr(structure, "compliance") else {}
+    if any(not cm.rigid for cm in compliances.values()):
+        out["slip"], meta["slip"] = _SlipRefinement.build(rates, compliances, f"{name}_slip")
+    return FunctionSet(out, meta, cold=tuple(k for k in out if k != "kkt"))
+
+
 class ChairLinearisation:
     """The linearisation of one chair structure's model (caregiver, method, frame), built once
-    (`linearisation` caches it); `at` evaluates it for a chair of that structure."""
+    (`linearisation` caches it); `at` evaluates it for a chair of that structure.
+
+    Its Functions are compiled once per model version and found again by name, without building the
+    symbolic models (castor_casadi.compiled.function_cache.cached_set; `_build_set`), so a warm process
+    builds no model; `model` builds the caregiver's model on demand (for callers that need its
+    expressions)."""
 
     def __init__(self, structure, caregiver: str = "free", method: str = "tmt", frame: str = "body"):
-        from ..model import chair_model
+        from ..compiled import function_cache
         for name, value, allowed in (("caregiver", caregiver, CAREGIVERS), ("frame", frame, FRAMES)):
             if value not in allowed:
                 raise ValueError(f"{name} = {value!r}; allowed: {', '.join(allowed)}")
@@ -125,57 +200,60 @@ class ChairLinearisation:
                              "runs straight in another pose, which is not solved here; allowed: load mode "
                              "'shares', or --caregiver constraint")
         self.structure, self.caregiver, self.method, self.frame = structure, caregiver, method, frame
-        m = self.model = chair_model(structure, caregiver, "exact", method)
-        equations = body_frame(m) if frame == "body" else inertial_frame(m)
-        self.castors = tuple(m.castors)
-        self.swivels = tuple(m.name("delta", c) for c in self.castors)
-        names = m.layouts["q"].names
-        #: springs mode: the chair body's heave, pitch and roll (on the castors' and wheels' springs)
-        self.pose = tuple(n for n in POSE if n in names)
         #: the castors' compliances (issue 20): a sprung mount's slide y_D is a coordinate, a relaxing tyre's
         #: force J_t_dot a speed; a tyre that slips frees the swivel's rate (no Eq. 41 to fix it), a sprung
         #: mount on a tyre that does not slip the mount's rate
-        self.compliances = {c: structure.compliance(c) for c in self.castors} if hasattr(
+        self.compliances = {c: structure.compliance(c) for c in structure.castors} if hasattr(
             structure, "compliance") else {}
-        mounts, rates, self.compliance_labels = (), (), {}
-        for c, cm in self.compliances.items():
-            if cm.mount == "sprung":
-                mounts += (m.name("y_D", c),)
-                rates += (m.name("y_D", c) + "_dot",)
-            if cm.tyre != "rolling":
-                rates += (m.name("delta", c) + "_dot",)
-            if cm.tyre == "relaxing":
-                rates += (m.name("J_t", c) + "_dot",)
-            suffix = m.binding.suffix(c)
-            self.compliance_labels |= {f"y_D{suffix}": f"mount {c}", f"y_D{suffix}_dot": f"mount {c}",
-                                       f"J_t{suffix}_dot": f"tyre {c}"}
         if any(not cm.rigid for cm in self.compliances.values()) and structure.load_mode == "springs":
             raise ValueError("castor compliances (C_alpha, k_lat, a_fc) in load mode 'springs' are not analysed "
                              "here (the operating point's refinement holds the pose); allowed: load mode 'shares'")
+        name = _set_name(structure, caregiver, method, frame)
+        fs = self.functions = function_cache.cached_set(
+            name, lambda: _build_set(name, structure, caregiver, method, frame))
+        names = self.names = ModelNames.from_json(fs.meta["model"])
+        self.rates_names = ModelNames.from_json(fs.meta["rates"])
+        self.castors = names.castors
+        self.swivels = tuple(names.name("delta", c) for c in self.castors)
+        #: springs mode: the chair body's heave, pitch and roll (on the castors' and wheels' springs)
+        self.pose = tuple(n for n in POSE if n in names.q)
+        mounts, rates, self.compliance_labels = (), (), {}
+        for c, cm in self.compliances.items():
+            if cm.mount == "sprung":
+                mounts += (names.name("y_D", c),)
+                rates += (names.name("y_D", c) + "_dot",)
+            if cm.tyre != "rolling":
+                rates += (names.name("delta", c) + "_dot",)
+            if cm.tyre == "relaxing":
+                rates += (names.name("J_t", c) + "_dot",)
+            suffix = names.suffix(c)
+            self.compliance_labels |= {f"y_D{suffix}": f"mount {c}", f"y_D{suffix}_dot": f"mount {c}",
+                                       f"J_t{suffix}_dot": f"tyre {c}"}
         #: an inclined floor: the heading is a state in both frames (the equations depend on it)
         self.inclined = getattr(structure, "floor", "level") == "inclined"
         coordinates = (("zeta_z",) if frame == "inertial" or self.inclined else ()) + self.swivels + mounts + self.pose
         speeds = (FREE_SPEEDS if caregiver == "free" else ()) + rates + tuple(f"{n}_dot" for n in self.pose)
-        self.linearisation = Linearisation(equations, coordinates=coordinates, speeds=speeds)
+        self.linearisation = Linearisation.from_functions(fs["kkt"], fs["lin"], fs.meta["state_names"],
+                                                          coordinates, speeds)
         #: what each state of the minimal state is, for the mode labels
         self.labels = {"zeta_z": "heading", "x_B_dot": "speed", "zeta_z_dot": "yaw"} | {
             s: f"swivel {c}" for s, c in zip(self.swivels, self.castors)} | {
             s + "_dot": f"swivel {c}" for s, c in zip(self.swivels, self.castors)} | {
             n: POSE[n] for n in self.pose} | {f"{n}_dot": POSE[n] for n in self.pose} | self.compliance_labels
-        if caregiver == "free":                     # the constraint-mode model fixes the steady rates
-            self._rates_model = chair_model(structure, "constraint", "exact", method)
-        if self.inclined:                           # d2V / d zeta_z d(the non-ignorable coordinates)
-            V = m["energy"](m.q, m.qd, m.p)[1]
-            own = [names.index(n) for n in coordinates]
-            row = ca.jacobian(ca.gradient(V, m.q[names.index("zeta_z")]), ca.vertcat(*(m.q[i] for i in own)))
-            self._heading_stiffness = ca.Function("heading_stiffness", [m.q, m.p], [row])
-        self._slip = _SlipRefinement(self._rates_model if caregiver == "free" else m, self.compliances) if any(
-            not cm.rigid for cm in self.compliances.values()) else None
+        #: the columns of the heading stiffness row (d2V / d zeta_z dq) of the non-ignorable coordinates
+        self._heading_columns = [names.q.index(n) for n in coordinates]
+        self._slip = _SlipRefinement(fs["slip"], fs.meta["slip"]) if "slip" in fs.functions else None
+
+    @functools.cached_property
+    def model(self):
+        """The caregiver's symbolic model (castor_casadi.model.chair_model), built on first use."""
+        from ..model import chair_model
+        return chair_model(self.structure, self.caregiver, "exact", self.method)
 
     def scales(self, chair) -> dict:
         """Amplitude scales of the compliances' states for the mode labels (modes.classify): a mount's slide
         over the castor's trail, a tyre's force over its cornering stiffness (both then angles)."""
-        m, out = self.model, {}
+        m, out = self.names, {}
         for c, cm in self.compliances.items():
             castor = chair.component(c)
             if cm.mount == "sprung":
@@ -193,9 +271,10 @@ class ChairLinearisation:
         if self.inclined:
             if op is None:
                 raise ValueError("an inclined floor: the heading's neutrality needs the operating point")
-            Lp = self.model.layouts["p"]
+            Lp = self.names.p
             weight = float(op.p[Lp.index("m_wc")] * op.p[Lp.index("g")])
-            stiffness = np.abs(self._heading_stiffness(op.q0, op.p).full()).max()
+            row = self.functions["heading_stiffness"](op.q0, op.p).full().ravel()[self._heading_columns]
+            stiffness = np.abs(row).max()
             heading = stiffness <= tol * weight
         return int(heading) + (self.caregiver == "free" and kappa == 0)
 
@@ -216,8 +295,8 @@ class ChairLinearisation:
             raise ValueError(f"chair {chair.name}: its structure is not the one this linearisation was built for")
         s = rigid if rigid is not None else steady.solve(chair.without_compliances(), kappa=kappa, v_wc=v_wc,
                                                          branch=branch)
-        m = self.model
-        Lq, Lp = m.layouts["q"], m.layouts["p"]
+        m = self.names
+        Lq, Lp = m.q, m.p
         q0 = np.zeros(len(Lq))
         known = {"x_B", "y_B", "zeta_z"}
         for c in s.castors:
@@ -230,7 +309,7 @@ class ChairLinearisation:
             known.add(name)
         p = np.array(chair.to_vector(), float)
         p[Lp.index("v_wc")], p[Lp.index("kappa")] = v_wc, kappa
-        q0 = self._contacts(q0, p, [j for j, n in enumerate(Lq.names) if n not in known and n in self._holonomic])
+        q0 = self._contacts(q0, p, [j for j, n in enumerate(Lq) if n not in known and n in self._holonomic])
         qd0 = self._rates(q0, p)
         F_P, b_P, M_prime_P = s.F_P, float(p[Lp.index("b_P")]), s.M_prime_P
         if self._slip is not None:       # compliances: the tyres' slip and the mounts' deflection under F_t
@@ -248,22 +327,22 @@ class ChairLinearisation:
     def _holonomic(self) -> set:
         """The coordinates the holonomic rows solve for (the fixed wheels' sliders); the compliances'
         coordinates (y_D, J_t) are not among them."""
-        return {n for n in self.model.layouts["q"].names if not n.startswith(("y_D", "J_t"))}
+        return {n for n in self.names.q if not n.startswith(("y_D", "J_t"))}
 
     def _contacts(self, q0, p, unknown, tol: float = 1e-14):
         """q0 with the coordinates ``unknown`` (springs mode: the fixed wheels' sliders) solved from the
         holonomic rows (Newton, least squares)."""
         if not unknown:
             return q0
-        m, n_h = self.model, self.model.system.n_h
+        fs, n_h = self.functions, self.names.n_h
         q = q0.copy()
         for _ in range(20):
-            C = m["C"](q, np.zeros(q.size), p).full().ravel()[:n_h]
+            C = fs["C"](q, np.zeros(q.size), p).full().ravel()[:n_h]
             if np.abs(C).max() <= tol:
                 return q
-            J = m["C_q"](q, p).full()[:n_h][:, unknown]
+            J = fs["C_q"](q, p).full()[:n_h][:, unknown]
             q[unknown] -= np.linalg.lstsq(J, C, rcond=None)[0]
-        raise LinearisationError(f"the contacts of {', '.join(m.layouts['q'].names[j] for j in unknown)} did not "
+        raise LinearisationError(f"the contacts of {', '.join(self.names.q[j] for j in unknown)} did not "
                                  f"converge: max |C_h| = {np.abs(C).max():.3g} m")
 
     def _rates(self, q0, p):
@@ -271,13 +350,13 @@ class ChairLinearisation:
         and the wheels' spin rates solve the nonholonomic rows of the constraint-mode model (the rigid
         axle's lateral no-slip, the caregiver's Eqs. 43-44 with v_wc and kappa, each castor's rolling
         row), which are affine in them."""
-        m = getattr(self, "_rates_model", self.model)
-        Lq, Ll = m.layouts["q"], m.layouts["lambda"]
+        m, fs = self.rates_names, self.functions
+        Lq, Ll = m.q, m.lam
         unknown = [Lq.index(n) for n in ("x_B", "y_B", "zeta_z")] + [Lq.index(m.name("theta", c)) for c in m.castors]
         rows = [Ll.index(r) for r in ("B_tangent", "fixed_velocity", "fixed_rotation")]
         rows += [Ll.index(m.name("longitudinal", c)) for c in m.castors]
-        b = m["C"](q0, np.zeros(q0.size), p).full().ravel()[rows]
-        J = m["C_q"](q0, p).full()[rows][:, unknown]
+        b = fs["rates_C"](q0, np.zeros(q0.size), p).full().ravel()[rows]
+        J = fs["rates_C_q"](q0, p).full()[rows][:, unknown]
         qd0 = np.zeros(q0.size)
         qd0[unknown] = np.linalg.solve(J, -b)
         return qd0
@@ -302,33 +381,40 @@ class _SlipRefinement:
     equals -C_alpha sin(alpha), the mount's spring carries it). The chair's motion is the caregiver's
     (prescribed) one, so the other castors keep their states. F_P and M'_P are the refined state's."""
 
-    def __init__(self, m, compliances: dict):
-        self.m = m
+    def __init__(self, f: ca.Function, meta: dict):
+        self.f = f
+        self.q_unknown, self.qd_unknown = meta["q_unknown"], meta["qd_unknown"]
+        self._F_P, self._M_prime_P = meta["F_P"], meta["M_prime_P"]
+
+    @staticmethod
+    def build(m, compliances: dict, name: str = "slip_refinement") -> tuple:
+        """(the Function (q, qd, p) -> (residual, its Jacobian by the unknowns, the reactions), the data of
+        `__init__`: the unknowns' indices and the reactions' F_P and M'_P) of the constraint-mode model ``m``."""
         Lq, Ll = m.layouts["q"], m.layouts["lambda"]
-        n = len(Lq)
-        self.q_unknown, self.qd_unknown, rows, accel = [], [], [], []
+        q_unknown, qd_unknown, rows, accel = [], [], [], []
         for c, cm in compliances.items():
             if cm.rigid:
                 continue
-            self.q_unknown += [Lq.index(m.name("delta", c)), Lq.index(m.name("z_D", c))]
-            self.qd_unknown += [Lq.index(m.name("theta", c))]
+            q_unknown += [Lq.index(m.name("delta", c)), Lq.index(m.name("z_D", c))]
+            qd_unknown += [Lq.index(m.name("theta", c))]
             rows += [Ll.index(m.name("normal", c)), Ll.index(m.name("longitudinal", c))]
             if cm.tyre == "rolling":     # a tyre without slip (on a sprung mount): its Eq. 41 fixes delta
                 rows.append(Ll.index(m.name("tangent", c)))
             else:                        # a tyre that slips: the swivel does not accelerate
                 accel += [Lq.index(m.name("delta", c))]
             if cm.mount == "sprung":
-                self.q_unknown.append(Lq.index(m.name("y_D", c)))
+                q_unknown.append(Lq.index(m.name("y_D", c)))
                 accel.append(Lq.index(m.name("y_D", c)))
             if cm.tyre == "relaxing":
-                self.qd_unknown.append(Lq.index(m.name("J_t", c)))
+                qd_unknown.append(Lq.index(m.name("J_t", c)))
                 accel.append(Lq.index(m.name("J_t", c)))
         residual = ca.vertcat(ca.vertcat(m.C_h, m.C_nh)[rows], m.qdd[accel])
-        x = ca.vertcat(m.q[self.q_unknown], m.qd[self.qd_unknown])
-        self.f = ca.Function("slip_refinement", [m.q, m.qd, m.p], [residual, ca.jacobian(residual, x),
-                                                                  m.reaction_expr], {"cse": True})
-        self.reactions = m.layouts["reactions"]
-        self.n = n
+        x = ca.vertcat(m.q[q_unknown], m.qd[qd_unknown])
+        f = ca.Function(name, [m.q, m.qd, m.p], [residual, ca.jacobian(residual, x), m.reaction_expr],
+                        {"cse": True})
+        reactions = m.layouts["reactions"]
+        return f, {"q_unknown": q_unknown, "qd_unknown": qd_unknown, "F_P": reactions.index("F_P"),
+                   "M_prime_P": reactions.index("M_prime_P")}
 
     def refine(self, q0, qd0, p, tol: float = 1e-13, max_iter: int = 30):
         """Newton until each residual row over its Jacobian row's norm (the unknowns' distance to its root,
@@ -349,8 +435,8 @@ class _SlipRefinement:
         else:
             raise LinearisationError(f"the steady motion with the castors' compliances did not converge: max "
                                      f"|residual| / |d residual / d unknowns| = {distance.max():.3g}")
-        reactions = self.reactions.unpack(np.asarray(self.f(q, qd, p)[2], float).ravel())
-        return q, qd, float(reactions["F_P"]), float(reactions["M_prime_P"])
+        reactions = np.asarray(self.f(q, qd, p)[2], float).ravel()
+        return q, qd, float(reactions[self._F_P]), float(reactions[self._M_prime_P])
 
 
 @dataclass(frozen=True)

@@ -125,44 +125,64 @@ class LinearModel:
         return M, C, K
 
 
+def functions(equations: ConstrainedEquations, name: str = "") -> tuple:
+    """The Functions `Linearisation.at` evaluates, (kkt, lin): ``kkt(q, qd, p)`` -> (the KKT matrix of
+    (q_dd, lambda), the residual at q_dd = 0 and lambda = 0, M, the constraints and their rates) and
+    ``lin(q, qd, (q_dd, lambda), p)`` -> (d residual / d (q, qd), d constraints / d (q, qd)); ``name``:
+    a prefix of their names (C symbols of a compiled set)."""
+    e = equations
+    n = e.q.numel()
+    qdd = ca.SX.sym("qdd", n)
+    C_h = ca.vec(e.holonomic) if e.holonomic.numel() else ca.SX(0, 1)
+    C_nh = ca.vec(e.nonholonomic) if e.nonholonomic.numel() else ca.SX(0, 1)
+    g = ca.vertcat(ca.jtimes(C_h, e.q, e.qd), C_nh)                   # velocity-level constraints
+    lam = ca.SX.sym("lam", g.numel())
+    C_q = ca.jacobian(g, e.qd)
+    accel = C_q @ qdd + ca.jtimes(g, e.q, e.qd)                        # d g / dt (no explicit time)
+    R = ca.vertcat(e.M @ qdd + C_q.T @ lam - e.f, accel)
+    z = ca.vertcat(e.q, e.qd)
+    y = ca.vertcat(qdd, lam)
+    KKT = ca.jacobian(R, y)
+    R0 = ca.substitute(R, y, ca.DM.zeros(y.numel()))                   # R is affine in y
+    G = ca.jacobian(ca.vertcat(C_h, g), z)
+    opts = {"cse": True}
+    return (ca.Function(f"{name}kkt", [e.q, e.qd, e.p], [KKT, R0, e.M, ca.vertcat(C_h, g)], opts),
+            ca.Function(f"{name}lin", [e.q, e.qd, y, e.p], [ca.jacobian(R, z), G], opts))
+
+
 class Linearisation:
     """The symbolic linearisation of ``equations``, built once; `at` evaluates it at an operating point.
 
     ``coordinates``: the independent coordinates, ``speeds``: the independent speeds (``NAME_dot``);
     together the minimal state. ``ignorable``: coordinates dropped from the state (None: every
-    coordinate the linearisation does not depend on at the operating point)."""
+    coordinate the linearisation does not depend on at the operating point). `from_functions`: the same
+    from the Functions of `functions` (compiled, say) and the equations' `state_names`."""
 
     def __init__(self, equations: ConstrainedEquations, coordinates, speeds, ignorable=None):
-        e = self.equations = equations
+        self.equations = equations
+        self._setup(functions(equations), equations.state_names, coordinates, speeds, ignorable)
+
+    @classmethod
+    def from_functions(cls, kkt: ca.Function, lin: ca.Function, state_names, coordinates, speeds,
+                       ignorable=None) -> "Linearisation":
+        self = cls.__new__(cls)
+        self.equations = None
+        self._setup((kkt, lin), tuple(state_names), coordinates, speeds, ignorable)
+        return self
+
+    def _setup(self, kkt_lin, state_names, coordinates, speeds, ignorable) -> None:
         self.coordinates, self.speeds = tuple(coordinates), tuple(speeds)
         self.ignorable = None if ignorable is None else tuple(ignorable)
-        names = e.state_names
+        self.state_names = tuple(state_names)
         for name in self.coordinates + self.speeds + (self.ignorable or ()):
-            if name not in names:
-                raise LinearisationError(f"unknown state {name!r}; allowed: {', '.join(names)}")
-        n = e.q.numel()
-        qdd = ca.SX.sym("qdd", n)
-        C_h = ca.vec(e.holonomic) if e.holonomic.numel() else ca.SX(0, 1)
-        C_nh = ca.vec(e.nonholonomic) if e.nonholonomic.numel() else ca.SX(0, 1)
-        g = ca.vertcat(ca.jtimes(C_h, e.q, e.qd), C_nh)               # velocity-level constraints
-        m = g.numel()
-        lam = ca.SX.sym("lam", m)
-        C_q = ca.jacobian(g, e.qd)
-        accel = C_q @ qdd + ca.jtimes(g, e.q, e.qd)                    # d g / dt (no explicit time)
-        R = ca.vertcat(e.M @ qdd + C_q.T @ lam - e.f, accel)
-        z = ca.vertcat(e.q, e.qd)
-        y = ca.vertcat(qdd, lam)
-        KKT = ca.jacobian(R, y)
-        R0 = ca.substitute(R, y, ca.DM.zeros(y.numel()))               # R is affine in y
-        G = ca.jacobian(ca.vertcat(C_h, g), z)
-        opts = {"cse": True}
-        self._kkt = ca.Function("kkt", [e.q, e.qd, e.p], [KKT, R0, e.M, ca.vertcat(C_h, g)], opts)
-        self._jac = ca.Function("lin", [e.q, e.qd, y, e.p], [ca.jacobian(R, z), G], opts)
-        self.n, self.m_h, self.m = n, C_h.numel(), m
+            if name not in self.state_names:
+                raise LinearisationError(f"unknown state {name!r}; allowed: {', '.join(self.state_names)}")
+        self._kkt, self._jac = kkt_lin
+        self.n = len(self.state_names) // 2
 
     def at(self, q0, qd0, p=(), tol: float = 1e-9) -> LinearModel:
         """The `LinearModel` at (q0, qd0) with parameters p (vectors in the equations' order)."""
-        n, names = self.n, self.equations.state_names
+        n, names = self.n, self.state_names
         q0, qd0 = np.asarray(q0, float).ravel(), np.asarray(qd0, float).ravel()
         p = np.asarray(p, float).ravel()
         KKT, R0, M, cons = (np.asarray(x, float) for x in self._kkt(q0, qd0, p))

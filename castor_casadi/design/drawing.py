@@ -72,13 +72,14 @@ def drawing(chair, castor: str, swivel: str = "multibody", b_P: float | None = N
     return fig
 
 
-def draw_castor(summary, name: str, out_dir) -> list[Path]:
-    """``castor_NAME.svg`` and ``.pdf`` of castor ``name`` into ``out_dir`` (created; a figure worker's job)."""
+def draw_castor(summary, name: str, out_dir, formats=DRAWING_FORMATS) -> list[Path]:
+    """``castor_NAME.svg`` and ``.pdf`` (``formats``) of castor ``name`` into ``out_dir`` (created; a figure
+    worker's job)."""
     from ..io import make_folder
     from ..output import save_figure
     out = make_folder(out_dir)
     fig = drawing(summary.chair, name, summary.swivel, summary.b_P)
-    return [Path(save_figure(fig, Path(out) / f"castor_{name}.{fmt}")) for fmt in DRAWING_FORMATS]
+    return [Path(save_figure(fig, Path(out) / f"castor_{name}.{fmt}")) for fmt in formats]
 
 
 def write_drawings(summary, out_dir, workers=None) -> list[Path]:
@@ -86,6 +87,7 @@ def write_drawings(summary, out_dir, workers=None) -> list[Path]:
     ``workers`` (`castor_casadi.design.figure_workers.Workers`) only submitted, as `figures.write_figures`."""
     if workers is None:
         return [path for c in summary.modified for path in draw_castor(summary, c, out_dir)]
-    for c in summary.modified:
-        workers.submit(draw_castor, summary, c, out_dir)
+    for c in summary.modified:                 # one job per file: writing each takes longer than drawing
+        for fmt in DRAWING_FORMATS:
+            workers.submit(draw_castor, summary, c, out_dir, (fmt,))
     return [Path(out_dir) / f"castor_{c}.{fmt}" for c in summary.modified for fmt in DRAWING_FORMATS]

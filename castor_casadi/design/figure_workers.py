@@ -1,7 +1,7 @@
 """Figures drawn off the critical path: background processes that draw while the main process computes.
 
 `Workers(n)` spawns ``n`` processes at once and warms each up (matplotlib imported, its fonts loaded: about
-0.8 s of CPU that would otherwise come after the numbers), so that by the time a command has its numbers
+0.6 s of CPU that would otherwise come after the numbers), so that by the time a command has its numbers
 the workers are ready. ``submit(function, *args)`` runs a module-level function (its arguments pickled:
 a design summary is 27 kB) in a worker; `wait` returns the results in submission order. With ``n = 0``,
 or when the pool cannot start or breaks (a calling script without an ``if __name__ == "__main__"``
@@ -16,13 +16,14 @@ import sys
 
 
 def default_workers() -> int:
-    """1 on two or more cores, else 0 (draw here). One worker, not two: the main job's report is about
-    3.5 s of CPU of figures (with the worker's start-up) against 3.5 s of numbers in the main process,
-    so one worker keeps both cores busy; a second adds its own start-up (about 1.5 s of CPU: the
-    interpreter, numpy, CasADi, matplotlib) and saves nothing on two cores (measured: main process 3.3 s,
-    one worker 3.4 s; with two workers 4.2 s and 5.1 s of CPU)."""
+    """2 on two or more cores, else 0 (draw here). The main job's report is about 2.3 s of CPU of figures
+    and drawings (the PNG figures 1.25 s, each drawing's SVG 0.45 s and PDF 0.38 s) after the design, whose
+    numbers take the main process about 2 s of CPU on one core; each worker's start-up (the interpreter,
+    numpy, CasADi, matplotlib and its fonts: about 0.9 s of CPU) runs on the other core meanwhile. Two
+    workers draw the report in half the time after the numbers (measured on two idle cores, whole
+    process, warm: one worker 4.4-4.55 s, two 3.8-4.0 s); the jobs are submitted longest first."""
     from ..steady.kernels import default_threads
-    return 1 if default_threads() > 1 else 0
+    return 2 if default_threads() > 1 else 0
 
 
 def warm_up() -> None:

@@ -386,8 +386,8 @@ def write_figures(summary: DesignSummary, out_dir, fmt: str = "png", dpi: int = 
     stems = figure_stems(summary)
     if workers is None:
         return draw(summary, stems, out_dir, fmt, dpi)
-    jobs = [[s] for s in stems if not any(s in group for group in _TOGETHER)]
-    jobs += [[s for s in group if s in stems] for group in _TOGETHER]
+    jobs = [[s for s in group if s in stems] for group in _TOGETHER]          # the longest job first
+    jobs += [[s] for s in stems if not any(s in group for group in _TOGETHER)]
     for job in jobs:
         if job:
             workers.submit(draw, summary, job, out_dir, fmt, dpi)

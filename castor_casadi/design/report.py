@@ -233,11 +233,11 @@ def write_design_report(summary: DesignSummary, out_dir, fmt: str = "png", n_mc:
 
     out = Path(out_dir)
     with staged_folder(out) as stage:
-        paths = figures.write_figures(summary, stage / "figures", fmt=fmt, workers=workers)
         drawn = []
-        if summary.answer:
+        if summary.answer:                # the drawings first: the longest jobs (workers draw in this order)
             from .drawing import write_drawings
             drawn = write_drawings(summary, stage / "drawings", workers=workers)
+        paths = figures.write_figures(summary, stage / "figures", fmt=fmt, workers=workers)
         if workers is None:
             lap("figures and drawings")
         ev = reevaluate(summary)

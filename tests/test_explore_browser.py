@@ -267,12 +267,13 @@ def test_explore_update_time_median_of_20_moves(page, server, capsys):
       const out = [];
       for (let i = 0; i < 22; i++) {
         const before = stamp.data.n[0];
+        // the update's counter changes after every figure's data in the move's one document change: its
+        // change signal fires as the browser applies it (polling it at animation frames adds up to a frame)
         const changed = new Promise((resolve, reject) => {
-          const stop = performance.now() + 30000;
-          const check = () => stamp.data.n[0] !== before ? resolve() :
-              performance.now() > stop ? reject(new Error('no redraw within 30 s of move ' + i)) :
-              requestAnimationFrame(check);
-          check(); });
+          const timer = setTimeout(() => reject(new Error('no redraw within 30 s of move ' + i)), 30000);
+          const on = () => { if (stamp.data.n[0] !== before) { stamp.change.disconnect(on); clearTimeout(timer);
+                                                                resolve(); } };
+          stamp.change.connect(on); });
         const t0 = performance.now();
         slider.value = 0.2 + 0.1 * (i % 10);
         await changed; await frame(); await frame();

@@ -43,6 +43,18 @@ def _css(key: str) -> str:
     return "control-" + key.replace(".", "-")
 
 
+def _live(widget) -> None:
+    """Handle a control's changes from the browser at once: Panel waits 50 ms (``Syncable._debounce``) before
+    it handles the first change of a burst, which gathers a burst's changes into one; here a move is
+    handled as it arrives and the changes that arrive while it is handled are gathered into the next (Panel
+    keeps only the latest value of each), so a drag still costs one update at a time. 50 ms of every
+    move's latency (docs/explore.md). Panel has no public option for it: set on the slider and the number
+    box of an EditableFloatSlider (where a Panel without them is left as it is)."""
+    for part in (getattr(widget, "_slider", None), getattr(widget, "_value_edit", None)):
+        if part is not None and hasattr(part, "_debounce"):
+            part._debounce = 0
+
+
 def _message_html(messages) -> str:
     if not messages:
         return ""
@@ -140,6 +152,7 @@ class Page:
             w = pn.widgets.EditableFloatSlider(name=label, start=c.start, end=c.end, step=c.step, value=ex.value(c.key),
                                                width=CONTROL_WIDTH, css_classes=[_css(c.key)], format="0.0[000]")
             w.param.watch(lambda e, key=c.key: self._guard(self._changed, key, e.new), "value")
+            _live(w)
             msg = pn.pane.HTML("", width=CONTROL_WIDTH, css_classes=[_css(c.key) + "-message"], margin=(0, 10))
             self.widgets[c.key], self.control_messages[c.key] = w, msg
             groups.setdefault(c.group, []).extend([w, msg])

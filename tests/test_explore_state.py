@@ -187,3 +187,21 @@ def test_explore_command_refuses_bad_input_in_one_line(capsys):
     err = capsys.readouterr().err
     assert err.startswith("castor-casadi explore: error: chair = 'nope' is not a built-in chair")
     assert err.count("\n") == 1
+
+
+# Panel 1.9 renames Widget.name and button_type (pending deprecations, silent by default); the page passes
+# the names Panel 1.4-1.8 take
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")
+def test_explore_controls_handle_a_move_as_it_arrives():
+    """Panel holds a widget's first change of a burst for 50 ms before handling it (Syncable._debounce):
+    a quarter of a move's latency (docs/explore.md). Every control of the page, its slider and its number
+    box, handles a change as it arrives; Panel's own widgets elsewhere keep their default."""
+    pytest.importorskip("panel", reason="the explorer's extra (pip install '.[explore]')")
+    import panel as pn
+
+    from castor_casadi.explore.app import Page
+    page = Page(builtin("thesis"), "built-in")
+    assert page.widgets
+    for key, widget in page.widgets.items():
+        assert widget._slider._debounce == 0 and widget._value_edit._debounce == 0, key
+    assert pn.widgets.FloatSlider(start=0, end=1)._debounce == 50

@@ -119,3 +119,41 @@ def test_build_must_return_the_named_function(monkeypatch):
     f = ca.Function("wanted", [x], [2 * x])
     assert function_cache.cached("wanted", lambda: f) is f
     assert backend.backend() == "vm"
+
+
+def _graph_set():
+    import casadi as ca
+    x = ca.SX.sym("x", 2)
+    f = ca.Function("graph_test_f", [x], [ca.sin(x[0]) * x[1] + x[1] ** 2])
+    return function_cache.FunctionSet({"f": f}, {"names": ["a", "b"]})
+
+
+@pytest.mark.parametrize("damage", [None, "truncated", "other version", "world-writable"])
+def test_a_serialised_set_is_loaded_only_when_it_checks_out(tmp_path, monkeypatch, damage):
+    """function_cache.serialized_set (the linearisations of castor_casadi.stability.linear): a second process
+    (here: the cache of loaded sets emptied) finds the graphs and their data without calling build, with
+    the same values bit for bit; a truncated file, another model version's entry or an index in a folder
+    others can write is not loaded: build runs again."""
+    monkeypatch.setenv("CASTOR_CASADI_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setattr(function_cache, "_graphs", {})
+    builds = []
+
+    def build():
+        builds.append(1)
+        return _graph_set()
+    first = function_cache.serialized_set("graph_test", build)
+    index = function_cache._graph_index("graph_test")
+    assert index.is_file() and (index.stat().st_mode & 0o777) == 0o600
+    if damage == "truncated":
+        index.write_bytes(index.read_bytes()[:-40])
+    elif damage == "other version":
+        entry = json.loads(index.read_text())
+        index.write_text(json.dumps(dict(entry, model_version="0" * 64)))
+    elif damage == "world-writable":
+        os.chmod(index.parent, 0o777)
+    monkeypatch.setattr(function_cache, "_graphs", {})
+    again = function_cache.serialized_set("graph_test", build)
+    assert len(builds) == (1 if damage is None else 2)
+    assert again.meta == {"names": ["a", "b"]}
+    x = [0.3, -1.7]
+    assert float(again["f"](x)) == float(first["f"](x))

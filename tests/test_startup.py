@@ -138,12 +138,12 @@ def test_a_warm_steady_sweep_of_six_castors_builds_no_symbolic_model():
 
 
 @pytest.mark.skipif(backend.backend() == "vm" or backend.compiler() is None,
-                    reason="without compiled Functions a linearisation builds the symbolic model (VM backend)")
+                    reason="without the compiled steady kernels a stability run builds the symbolic model (VM backend)")
 def test_a_warm_stability_run_builds_no_symbolic_model(tmp_path):
     """The linearisations of hands-off stability and of flutter (the free chair, the chair held on its path;
-    realistic castors with tyres that slip and sprung mounts) are found by chair structure and options
-    (stability.linear, function_cache.cached_set): a warm `stability` run builds no model (model.builds)
-    and still finds the flutter speed its sweep brackets."""
+    realistic castors with tyres that slip and sprung mounts) are found by chair structure and options as
+    serialised graphs (stability.linear, function_cache.serialized_set): a warm `stability` run builds no
+    model (model.builds) and still finds the flutter speed its sweep brackets."""
     probe = _imported("stability", "--speeds", "0.2:3:8", "--trails", "0.03:0.06:2", "--mass-scales", "1:2:2",
                       "--tyres", "realistic", "--json", "--no-plot", "--out", str(tmp_path / "out"))
     assert probe["status"] == 0 and "castor_casadi.stability.linear" in probe["modules"]

@@ -227,3 +227,61 @@ def _remember_set(name: str, built: FunctionSet, library: Path) -> None:
         write_private(index, (json.dumps(entry) + "\n").encode())
     except (UnsafeCache, OSError):
         pass                                     # the index only saves time; without it we rebuild
+
+
+# --- sets kept as CasADi's serialised expression graphs, not compiled --------------------------------------
+# Functions called a few hundred times a run (the linearisations of castor_casadi.stability.linear: a call
+# costs 60-190 µs in CasADi's virtual machine, 60-80 µs compiled) gain little from C and would cost seconds of
+# compiling per chair structure on a cold cache (the test suite meets 23 structures); what a warm process
+# must not do is build the symbolic model. `serialized_set` keeps such a set in the index as the Functions'
+# serialisation (`Function.serialize`, the expression graph; `Function.deserialize` takes 12 ms for the
+# thesis chair's linearisation and 0.1 s for spring_castor's, against 0.3 s and 3.4 s to build them from
+# the model), with its data, under the rules of the cache folder.
+
+_graphs: dict = {}
+
+
+def serialized_set(name: str, build) -> FunctionSet:
+    """The FunctionSet `name` of this model version, its Functions in CasADi's virtual machine: loaded from
+    the serialised graphs an earlier process wrote, else ``build()`` (and written for the next process).
+    Anything missing, damaged or refused: ``build()``, as without the cache."""
+    if name not in _graphs:
+        found = _load_graphs(name)
+        if found is None:
+            found = build()
+            _remember_graphs(name, found)
+        _graphs[name] = found
+    return _graphs[name]
+
+
+def _graph_index(name: str) -> Path:
+    return index_path(f"{name}_graphs")
+
+
+def _load_graphs(name: str) -> FunctionSet | None:
+    try:
+        index = _graph_index(name)
+        if not index.parent.is_dir():
+            return None
+        private_dir(index.parent.parent)
+        data = read_checked(private_dir(index.parent) / index.name)
+        if data is None:
+            return None
+        entry = json.loads(data)
+        if entry.get("set") != name or entry.get("model_version") != model_version():
+            return None
+        return FunctionSet({k: ca.Function.deserialize(text) for k, text in entry["graphs"].items()}, entry["meta"])
+    except (UnsafeCache, OSError, ValueError, KeyError, TypeError, RuntimeError):
+        return None                              # build as without the index
+
+
+def _remember_graphs(name: str, built: FunctionSet) -> None:
+    try:
+        index = _graph_index(name)
+        private_dir(index.parent.parent)
+        index = private_dir(index.parent) / index.name
+        entry = {"set": name, "model_version": model_version(), "meta": built.meta,
+                 "graphs": {k: f.serialize() for k, f in built.functions.items()}}
+        write_private(index, (json.dumps(entry) + "\n").encode())
+    except (UnsafeCache, OSError):
+        pass                                     # the index only saves time; without it we rebuild

@@ -142,7 +142,8 @@ class ModelNames:
 
 
 def _set_name(structure, caregiver: str, method: str, frame: str) -> str:
-    """The name of a linearisation's FunctionSet (function_cache.cached_set) and the prefix of its C symbols."""
+    """The name of a linearisation's FunctionSet (function_cache.serialized_set) and the prefix of its
+    Functions' names."""
     from ..compiled.function_cache import model_key
     return f"lin_{model_key(structure, caregiver, method, frame)}"
 
@@ -152,11 +153,12 @@ def _frame_equations(m, frame: str) -> ConstrainedEquations:
 
 
 def _build_set(name: str, structure, caregiver: str, method: str, frame: str):
-    """The Functions of a linearisation from the symbolic models (what `ChairLinearisation` compiles once per
-    model version; castor_casadi.compiled.function_cache): ``kkt``, ``lin`` (linearise.functions of the
-    frame's equations); ``C``, ``C_q`` of the model and ``rates_C``, ``rates_C_q`` of the constraint-mode
-    model (the steady rates); ``heading_stiffness`` (the row d2V / d zeta_z dq) and, for compliant castors,
-    ``slip`` (`_SlipRefinement`); and as data the models' `ModelNames` and the equations' state names."""
+    """The Functions of a linearisation from the symbolic models (what `ChairLinearisation` builds once per
+    model version and keeps as serialised graphs; castor_casadi.compiled.function_cache.serialized_set):
+    ``kkt``, ``lin`` (linearise.functions of the frame's equations); ``C``, ``C_q`` of the model and
+    ``rates_C``, ``rates_C_q`` of the constraint-mode model (the steady rates); ``heading_stiffness`` (the
+    row d2V / d zeta_z dq) and, for compliant castors, ``slip`` (`_SlipRefinement`); and as data the
+    models' `ModelNames` and the equations' state names."""
     from ..compiled.function_cache import FunctionSet, renamed
     from ..model import chair_model
     from .linearise import functions
@@ -175,17 +177,18 @@ def _build_set(name: str, structure, caregiver: str, method: str, frame: str):
     compliances = {c: structure.compliance(c) for c in m.castors} if hasattr(structure, "compliance") else {}
     if any(not cm.rigid for cm in compliances.values()):
         out["slip"], meta["slip"] = _SlipRefinement.build(rates, compliances, f"{name}_slip")
-    return FunctionSet(out, meta, cold=tuple(k for k in out if k != "kkt"))
+    return FunctionSet(out, meta)
 
 
 class ChairLinearisation:
     """The linearisation of one chair structure's model (caregiver, method, frame), built once
     (`linearisation` caches it); `at` evaluates it for a chair of that structure.
 
-    Its Functions are compiled once per model version and found again by name, without building the
-    symbolic models (castor_casadi.compiled.function_cache.cached_set; `_build_set`), so a warm process
-    builds no model; `model` builds the caregiver's model on demand (for callers that need its
-    expressions)."""
+    Its Functions are built once per model version and kept in the compile cache as CasADi's serialised
+    graphs (castor_casadi.compiled.function_cache.serialized_set; `_build_set`): a warm process loads them
+    and builds no model (they are called a few hundred times a run: compiling them would save little and
+    cost seconds per chair structure on a cold cache); `model` builds the caregiver's model on demand (for
+    callers that need its expressions)."""
 
     def __init__(self, structure, caregiver: str = "free", method: str = "tmt", frame: str = "body"):
         from ..compiled import function_cache
@@ -209,7 +212,7 @@ class ChairLinearisation:
             raise ValueError("castor compliances (C_alpha, k_lat, a_fc) in load mode 'springs' are not analysed "
                              "here (the operating point's refinement holds the pose); allowed: load mode 'shares'")
         name = _set_name(structure, caregiver, method, frame)
-        fs = self.functions = function_cache.cached_set(
+        fs = self.functions = function_cache.serialized_set(
             name, lambda: _build_set(name, structure, caregiver, method, frame))
         names = self.names = ModelNames.from_json(fs.meta["model"])
         self.rates_names = ModelNames.from_json(fs.meta["rates"])

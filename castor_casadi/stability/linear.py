@@ -112,7 +112,7 @@ class OperatingPoint:
 class ModelNames:
     """The entry names a linearisation reads from its model (`castor_casadi.model.Model`): the q, p, lambda
     and reactions layouts' names, the castors with their entry suffixes and the number of holonomic rows.
-    Saved beside its compiled Functions (`ChairLinearisation`), so that a warm process needs no model."""
+    Saved beside its Functions (`ChairLinearisation`), so that a warm process needs no model."""
     q: tuple
     p: tuple
     lam: tuple

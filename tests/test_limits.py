@@ -121,10 +121,16 @@ def test_a_file_beyond_ulimit_f_is_named(tmp_path):
     def limit():
         resource.setrlimit(resource.RLIMIT_FSIZE, (2048, 2048))
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
-    done = subprocess.run([sys.executable, "-m", "castor_casadi", "steady", "--curvature", "-1:1:200", "--csv",
-                           str(out)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300, preexec_fn=limit)
+    command = [sys.executable, "-m", "castor_casadi", "steady", "--curvature", "-1:1:200", "--csv"]
+    # first without the limit: on a cold compile cache the sweep's kernel is compiled there (under the limit
+    # the linker would fail on its library and say so, before the file's own error)
+    warm = tmp_path / "warm.csv"
+    first = subprocess.run(command + [str(warm)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
+    done = subprocess.run(command + [str(out)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300,
+                          preexec_fn=limit)
     assert done.returncode == 2 and done.stderr == f"castor-casadi steady: error: {out}: File too large\n"
-    assert list(tmp_path.iterdir()) == []                    # no partial file, no temporary
+    assert list(tmp_path.iterdir()) == [warm]                # no partial file, no temporary
 
 
 def test_a_full_standard_output_is_named(tmp_path):

@@ -148,6 +148,11 @@ def _set_name(structure, caregiver: str, method: str, frame: str) -> str:
     return f"lin_{model_key(structure, caregiver, method, frame)}"
 
 
+def _compliances(structure) -> dict:
+    """castor -> its `Compliance` (issue 20; none for a structure without compliances)."""
+    return {c: structure.compliance(c) for c in structure.castors} if hasattr(structure, "compliance") else {}
+
+
 def _frame_equations(m, frame: str) -> ConstrainedEquations:
     return body_frame(m) if frame == "body" else inertial_frame(m)
 
@@ -174,7 +179,7 @@ def _build_set(name: str, structure, caregiver: str, method: str, frame: str):
                                            [ca.jacobian(ca.gradient(V, zeta), m.q)], {"cse": True})
     meta = {"model": ModelNames.of(m).as_json(), "rates": ModelNames.of(rates).as_json(),
             "state_names": list(equations.state_names)}
-    compliances = {c: structure.compliance(c) for c in m.castors} if hasattr(structure, "compliance") else {}
+    compliances = _compliances(structure)
     if any(not cm.rigid for cm in compliances.values()):
         out["slip"], meta["slip"] = _SlipRefinement.build(rates, compliances, f"{name}_slip")
     return FunctionSet(out, meta)
@@ -206,8 +211,7 @@ class ChairLinearisation:
         #: the castors' compliances (issue 20): a sprung mount's slide y_D is a coordinate, a relaxing tyre's
         #: force J_t_dot a speed; a tyre that slips frees the swivel's rate (no Eq. 41 to fix it), a sprung
         #: mount on a tyre that does not slip the mount's rate
-        self.compliances = {c: structure.compliance(c) for c in structure.castors} if hasattr(
-            structure, "compliance") else {}
+        self.compliances = _compliances(structure)
         if any(not cm.rigid for cm in self.compliances.values()) and structure.load_mode == "springs":
             raise ValueError("castor compliances (C_alpha, k_lat, a_fc) in load mode 'springs' are not analysed "
                              "here (the operating point's refinement holds the pose); allowed: load mode 'shares'")

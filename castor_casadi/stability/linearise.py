@@ -129,7 +129,7 @@ def functions(equations: ConstrainedEquations, name: str = "") -> tuple:
     """The Functions `Linearisation.at` evaluates, (kkt, lin): ``kkt(q, qd, p)`` -> (the KKT matrix of
     (q_dd, lambda), the residual at q_dd = 0 and lambda = 0, M, the constraints and their rates) and
     ``lin(q, qd, (q_dd, lambda), p)`` -> (d residual / d (q, qd), d constraints / d (q, qd)); ``name``:
-    a prefix of their names (C symbols of a compiled set)."""
+    a prefix of their names (unique names in a set of Functions)."""
     e = equations
     n = e.q.numel()
     qdd = ca.SX.sym("qdd", n)

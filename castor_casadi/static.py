@@ -52,7 +52,9 @@ def model_of(design):
 @functools.lru_cache(maxsize=None)
 def castor_potentials(m) -> dict:
     """castor -> {"potential": (delta, p) -> (V, dV/ddelta, z_D, l) with that castor's contact constraint
-    satisfied exactly (the other castors and the chair at rest at zero), "stationary": Newton on dV = 0}."""
+    satisfied exactly (the other castors and the chair at rest at zero), "stationary": Newton on dV = 0,
+    "inputs": the indices of the p entries these depend on (the castor's own geometry, masses and load
+    share: a castor's statics are independent of the others')}."""
     n_q = m.q.numel()
     q_names, lam = m.layouts["q"], m.layouts["lambda"]
     out = {}
@@ -71,7 +73,8 @@ def castor_potentials(m) -> dict:
                           ["delta", "p"], ["V", "dV", "z_D", "l"])
         dV = ca.Function("dV", [delta, p], [ca.jacobian(V, delta)])
         newton = ca.rootfinder("preferred_newton", "newton", dV, {"abstol": 1e-13})
-        out[castor] = {"potential": fun, "stationary": newton}
+        used = ca.which_depends(ca.vertcat(V, z_D, ca.vec(l_of(q, p))), p, 1, False)
+        out[castor] = {"potential": fun, "stationary": newton, "inputs": tuple(int(i) for i in np.flatnonzero(used))}
     return out
 
 
@@ -104,6 +107,13 @@ class StaticOrientation:
     def as_json(self) -> dict:
         """The thesis keys (JSON_KEYS)."""
         return {k: getattr(self, k) for k in JSON_KEYS}
+
+
+def potential_inputs(params, castor: str | None = None) -> tuple:
+    """The indices of the entries of ``params.to_vector()`` a castor's potential and preferred orientation
+    depend on (`castor_potentials`): equal there, equal results."""
+    m = model_of(params)
+    return castor_potentials(m)[_castor(m, castor)]["inputs"]
 
 
 def potential(params, delta, castor: str | None = None) -> dict:

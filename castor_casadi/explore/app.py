@@ -12,6 +12,7 @@ is one line on the page.
 """
 from __future__ import annotations
 
+import functools
 import html
 import io
 import logging
@@ -48,11 +49,28 @@ def _live(widget) -> None:
     it handles the first change of a burst, which gathers a burst's changes into one; here a move is
     handled as it arrives and the changes that arrive while it is handled are gathered into the next (Panel
     keeps only the latest value of each), so a drag still costs one update at a time. 50 ms of every
-    move's latency (docs/explore.md). Panel has no public option for it: set on the slider and the number
-    box of an EditableFloatSlider (where a Panel without them is left as it is)."""
+    move's latency (docs/explore.md). A change is handled once the server's reply to the message that
+    carried it is out (`_after_reply`). Panel has no public option for either: set on the slider and the
+    number box of an EditableFloatSlider (where a Panel without them is left as it is)."""
     for part in (getattr(widget, "_slider", None), getattr(widget, "_value_edit", None)):
-        if part is not None and hasattr(part, "_debounce"):
+        if part is not None and hasattr(part, "_debounce") and hasattr(part, "_change_coroutine"):
             part._debounce = 0
+            part._change_coroutine = functools.partial(_after_reply, part._change_coroutine)
+
+
+async def _after_reply(handle, doc, event_id=None):
+    """``handle(doc, event_id=...)`` (Panel's change coroutine) once no message to the browser is being
+    written: Bokeh answers the browser's change with a reply (OK) written under the connection's write
+    lock, a loop iteration per part; a change handled while that reply is on its way finds the lock held,
+    and Panel then holds every message of the update back for 10 ms before it tries again
+    (panel.io.document._dispatch_msgs). Waiting for the lock first costs the reply's few iterations."""
+    session = getattr(getattr(doc, "session_context", None), "session", None)
+    for conn in getattr(session, "_subscribed_connections", ()):
+        lock = getattr(getattr(conn, "_socket", None), "write_lock", None)
+        if lock is not None:
+            async with lock:
+                pass
+    await handle(doc, event_id=event_id)
 
 
 def _message_html(messages) -> str:

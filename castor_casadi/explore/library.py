@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,14 +127,28 @@ def castor_views(chair, deltas: dict) -> list[CastorView]:
 def potentials(chair, deltas: dict, n: int = 181) -> dict:
     """castor -> {"delta" (rad, a full turn), "V" (J, relative to the preferred orientation's),
     "orientation" (static.StaticOrientation: preferred angle, barrier to ``deltas[name]``)}. Shares mode
-    only (static.model_of says why otherwise)."""
-    grid = np.linspace(-math.pi, math.pi, n)
+    only (static.model_of says why otherwise). A castor's result is reused while the values it depends on
+    (static.potential_inputs: its own geometry, masses and load share) and its running angle stay the
+    same: a move of one castor recomputes that castor's alone."""
+    p = np.asarray(chair.to_vector(), float)
     out = {}
     for c in chair.castors:
-        s = static.preferred_orientation(chair, delta_run=deltas[c.name], castor=c.name)
-        V = static.potential(chair, grid, c.name)["V"].ravel() - s.V_pref
-        out[c.name] = {"delta": grid, "V": V, "orientation": s}
+        key = (chair.structure, c.name, p[list(static.potential_inputs(chair, c.name))].tobytes(),
+               float(deltas[c.name]), n)
+        if key not in _POTENTIALS:
+            grid = np.linspace(-math.pi, math.pi, n)
+            s = static.preferred_orientation(chair, delta_run=deltas[c.name], castor=c.name)
+            V = static.potential(chair, grid, c.name)["V"].ravel() - s.V_pref
+            _POTENTIALS[key] = {"delta": grid, "V": V, "orientation": s}
+            while len(_POTENTIALS) > 64:
+                _POTENTIALS.popitem(last=False)
+        _POTENTIALS.move_to_end(key)
+        out[c.name] = _POTENTIALS[key]
     return out
+
+
+#: the castors' potentials by what they depend on (`potentials`), the 64 latest
+_POTENTIALS: OrderedDict = OrderedDict()
 
 
 # --- hands-off stability -------------------------------------------------------------------------------------

@@ -121,7 +121,12 @@ def _same(a, b) -> bool:
         if a.shape != b.shape or a.dtype.kind != b.dtype.kind:
             return False
         return bool(np.array_equal(a, b, equal_nan=a.dtype.kind == "f"))
-    return list(a) == list(b)
+    a, b = list(a), list(b)
+    if len(a) != len(b):
+        return False
+    if any(isinstance(x, np.ndarray) for x in a + b):         # a multi-line's lines
+        return all(_same(x, y) for x, y in zip(a, b))
+    return a == b
 
 
 class Plots:
@@ -178,7 +183,8 @@ class Plots:
                 label = f"{who}, {surface}"
                 renderers.append(f.line("kappa", "M_P", source=src, line_color=color, line_dash=_dash(surface),
                                         line_width=2, name=label))
-                f.scatter("kappa", "M_P", source=src, color=color, size=2)       # a single point shows too
+                single = self._add(f"M_P.{surface}.{who}.single", kappa=[], M_P=[])
+                f.scatter("kappa", "M_P", source=single, color=color, size=5)    # a curve of one point shows too
             bad = self._add(f"M_P.{surface}.unstable", kappa=[], M_P=[])
             f.scatter("kappa", "M_P", source=bad, marker="x", size=8, color="black",
                       name="no stable branch")
@@ -197,7 +203,8 @@ class Plots:
             src = self._add(f"b_P.{surface}", kappa=[], b_P=[])
             renderers.append(f.line("kappa", "b_P", source=src, line_color=DESIGN, line_dash=_dash(surface),
                                     line_width=2, name=f"{surface} floor"))
-            f.scatter("kappa", "b_P", source=src, color=DESIGN, size=2)
+            single = self._add(f"b_P.{surface}.single", kappa=[], b_P=[])
+            f.scatter("kappa", "b_P", source=single, color=DESIGN, size=5)
         chosen = self._add("b_P.chosen", kappa=[], b_P=[])
         renderers.append(f.line("kappa", "b_P", source=chosen, line_color=ACCENT, line_width=1.5,
                                 name="chosen push position"))
@@ -275,7 +282,14 @@ class Plots:
     # --- drawing ------------------------------------------------------------------------------------------
     def _set(self, name, data) -> None:
         """A source's columns, sent only where they changed (the browser redraws a figure whose data
-        were sent, equal or not)."""
+        were sent, equal or not); a line's ``NAME.single`` source (a marker) gets its point where the line
+        has one point alone (a line of one point draws nothing; a marker at every point of every curve
+        would cost the browser a fifth of its paint)."""
+        single = name + ".single"
+        if single in self.sources:
+            columns = self.sources[single].data.keys()
+            one = len(next(iter(data.values()))) == 1
+            self._set(single, {k: (data[k] if one else []) for k in columns})
         last = self._sent.get(name)
         if last is not None and last.keys() == data.keys() and all(_same(data[k], last[k]) for k in data):
             return
@@ -341,8 +355,8 @@ class Plots:
                 points[k].append(v)
         for v in pic.views:
             a, b = v.mount
-            rims["xs"].append(list(b + v.rim[1] / 1000))
-            rims["ys"].append(list(a + v.rim[0] / 1000))
+            rims["xs"].append(b + v.rim[1] / 1000)            # arrays: sent as binary, not as JSON numbers
+            rims["ys"].append(a + v.rim[0] / 1000)
             rims["name"].append(f"castor {v.name}")
             rims["text"].append(f"δ = {math.degrees(v.delta):.2f}°")
             P = {k: (a + p[0] / 1000, b + p[1] / 1000) for k, p in v.points.items()}
@@ -476,7 +490,7 @@ class Plots:
                                                   "h": [H(P[n]) for n in names], "v": [V(P[n]) for n in names],
                                                   "name": list(shown),
                                                   "color": ["black", "black", "black", ACCENT, DESIGN]})
-            self._set(f"castor.{v.name}.{view}.rim", {"x": [X(p) for p in rim.T], "y": [Y(p) for p in rim.T]})
+            self._set(f"castor.{v.name}.{view}.rim", {"x": H(rim) + dx, "y": V(rim) + dy})   # arrays: binary
             segments = (("D", "F", DESIGN, 4, "solid"), ("F", "A", "#333333", 3, "solid"),
                         ("D", "G_axis", DESIGN, 1, "dashdot"))
             self._set(f"castor.{v.name}.{view}.lines",

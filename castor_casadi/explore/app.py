@@ -50,12 +50,15 @@ def _live(widget) -> None:
     handled as it arrives and the changes that arrive while it is handled are gathered into the next (Panel
     keeps only the latest value of each), so a drag still costs one update at a time. 50 ms of every
     move's latency (docs/explore.md). A change is handled once the server's reply to the message that
-    carried it is out (`_after_reply`). Panel has no public option for either: set on the slider and the
-    number box of an EditableFloatSlider (where a Panel without them is left as it is)."""
+    carried it is out (`_after_reply`), and without Panel's busy state (its watchers cost 2.5 ms a move;
+    the page shows none). Panel has no public option for these: set on the slider and the number box of
+    an EditableFloatSlider (where a Panel without them is left as it is)."""
     for part in (getattr(widget, "_slider", None), getattr(widget, "_value_edit", None)):
         if part is not None and hasattr(part, "_debounce") and hasattr(part, "_change_coroutine"):
             part._debounce = 0
             part._change_coroutine = functools.partial(_after_reply, part._change_coroutine)
+            if hasattr(part, "_busy__ignore"):      # Panel's busy state (no indicator on this page): 2.5 ms
+                part._busy__ignore = list(part._busy__ignore) + ["value", "value_throttled"]
 
 
 async def _after_reply(handle, doc, event_id=None):

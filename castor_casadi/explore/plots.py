@@ -282,7 +282,7 @@ class Plots:
     # --- drawing ------------------------------------------------------------------------------------------
     def _set(self, name, data) -> None:
         """A source's columns, sent only where they changed (the browser redraws a figure whose data
-        were sent, equal or not); a line's ``NAME.single`` source (a marker) gets its point where the line
+        were sent, equal or not; of columns of unchanged length, those that changed alone); a line's ``NAME.single`` source (a marker) gets its point where the line
         has one point alone (a line of one point draws nothing; a marker at every point of every curve
         would cost the browser a fifth of its paint)."""
         single = name + ".single"
@@ -291,10 +291,16 @@ class Plots:
             one = len(next(iter(data.values()))) == 1
             self._set(single, {k: (data[k] if one else []) for k in columns})
         last = self._sent.get(name)
-        if last is not None and last.keys() == data.keys() and all(_same(data[k], last[k]) for k in data):
+        changed = data.keys() if last is None or last.keys() != data.keys() else \
+            [k for k in data if not _same(data[k], last[k])]
+        if not changed:
             return
         self._sent[name] = {k: (np.array(v) if isinstance(v, np.ndarray) else list(v)) for k, v in data.items()}
-        self.sources[name].data = data
+        n = {len(v) for v in data.values()}
+        if last is not None and len(changed) < len(data) and n == {len(v) for v in last.values()} and len(n) == 1:
+            self.sources[name].data.update({k: data[k] for k in changed})    # the columns that changed alone
+        else:
+            self.sources[name].data = data
 
     def update(self, pic) -> None:
         """Draw a Picture (call inside a held document: one message to the browser)."""

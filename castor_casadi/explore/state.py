@@ -33,13 +33,14 @@ class Settings:
     """What the page shows besides the chair: the floor of the drawings, the straight line's numbers and
     the stability (the M_P and push-line plots show every floor), the curvature band |1/r| <= kappa_max
     on ``n_kappa`` points (odd: the straight line is one of them), the stability's speeds (m/s, from
-    ``v_min`` to ``v_max``) on ``n_speeds`` points while a control moves and ``n_fine_speeds`` once it
-    rests, and its castor tyres (library.TYRES)."""
+    ``v_min`` to ``v_max``) on ``n_speeds`` points while a control moves (and the chair's own speed:
+    each point costs about 1.3 ms of a move's update) and ``n_fine_speeds`` once it rests, and its
+    castor tyres (library.TYRES)."""
     surface: str = "hard"
     kappa_max: float = 1.0
     n_kappa: int = 81
     v_max: float = 1.5
-    n_speeds: int = 9
+    n_speeds: int = 6
     n_fine_speeds: int = 25
     tyres: str = "chair"
     v_min: float = 0.3

@@ -282,9 +282,10 @@ class Plots:
     # --- drawing ------------------------------------------------------------------------------------------
     def _set(self, name, data) -> None:
         """A source's columns, sent only where they changed (the browser redraws a figure whose data
-        were sent, equal or not; of columns of unchanged length, those that changed alone); a line's ``NAME.single`` source (a marker) gets its point where the line
-        has one point alone (a line of one point draws nothing; a marker at every point of every curve
-        would cost the browser a fifth of its paint)."""
+        were sent, equal or not; of columns of unchanged length, those that changed alone); a line's
+        ``NAME.single`` source (a marker) gets its point where the line has one point alone (a line of
+        one point draws nothing; a marker at every point of every curve cost the browser a fifth of its
+        paint)."""
         single = name + ".single"
         if single in self.sources:
             columns = self.sources[single].data.keys()

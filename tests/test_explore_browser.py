@@ -275,7 +275,7 @@ def test_explore_update_time_median_of_20_moves(page, server, capsys):
                                                                 resolve(); } };
           stamp.change.connect(on); });
         const t0 = performance.now();
-        slider.value = 0.2 + 0.1 * (i % 10);
+        slider.value = 0.2 + 0.05 * i;
         await changed; await frame(); await frame();
         out.push(performance.now() - t0);
       }
@@ -369,7 +369,7 @@ def test_explore_upload_a_chair_file(page, tmp_path):
     assert page.evaluate("castor.control('f2.phi_x').children[1].value") == pytest.approx(math.degrees(0.03))
     plotted = page.evaluate("castor.data('M_P.hard.design')")
     _compare(plotted, _steady("--chair", str(chair_file), "--curvature", "-1:1:81", "--branch", "any"))
-    assert len(page.evaluate("castor.data('castor.f2.front')")["x"]) == 5
+    assert len(page.evaluate("castor.data('castor.f2.points')")["x"]) == 15      # 5 points in each of 3 views
     bad = tmp_path / "bad_chair.toml"
     bad.write_text(chair_file.read_text().replace("L_df = 0.175", "L_df = -0.1", 1))
     page.locator(".chair-upload input[type=file]").set_input_files(str(bad))

@@ -1,7 +1,7 @@
 """The explorer's Bokeh figures: built once per chair structure, then fed a `state.Picture` at every move.
 
 Every figure reads named ColumnDataSources (``M_P.hard.design``, ``b_P.carpet``, ``V.f1``,
-``growth.design``, ``plan.rims``, ``castor.f1.front``, ...: the names the browser test reads the plotted
+``growth.design``, ``plan.rims``, ``castor.f1.points``, ...: the names the browser test reads the plotted
 numbers back by) and has a hover tool with the numbers. A figure that has nothing to show says why in
 its own note (a Label), never stays blank without a word. Units on the page: m and N m for the chair's
 numbers, mm for the castor drawings, degrees for swivel angles.
@@ -262,17 +262,18 @@ class Plots:
                                                   match_aspect=True)
         f.xaxis.visible = f.yaxis.visible = False
         f.xgrid.visible = f.ygrid.visible = False
-        for view in VIEWS:
-            floor = self._add(f"castor.{c}.{view}.floor", x=[], y=[])
-            f.line("x", "y", source=floor, line_color="#999999", line_width=2)
-            rim = self._add(f"castor.{c}.{view}.rim", x=[], y=[])
-            f.line("x", "y", source=rim, line_color="black", line_width=1.5)
-            lines = self._add(f"castor.{c}.{view}.lines", xs=[], ys=[], color=[], width=[], dash=[])
-            f.multi_line("xs", "ys", source=lines, line_color="color", line_width="width", line_dash="dash")
-            pts = self._add(f"castor.{c}.{view}", x=[], y=[], h=[], v=[], name=[], color=[])
-            r = f.scatter("x", "y", source=pts, color="color", size=7)
-            f.add_tools(HoverTool(renderers=[r], tooltips=[("", "@name"), (VIEWS[view][0], "@h{0.0} mm"),
-                                                           (VIEWS[view][1], "@v{0.0} mm")]))
+        # the three views in one source per kind (a figure's renderers cost the browser at every paint)
+        floors = self._add(f"castor.{c}.floors", x=[], y=[])
+        f.line("x", "y", source=floors, line_color="#999999", line_width=2)
+        rims = self._add(f"castor.{c}.rims", x=[], y=[])
+        f.line("x", "y", source=rims, line_color="black", line_width=1.5)
+        lines = self._add(f"castor.{c}.lines", xs=[], ys=[], color=[], width=[], dash=[])
+        f.multi_line("xs", "ys", source=lines, line_color="color", line_width="width", line_dash="dash")
+        pts = self._add(f"castor.{c}.points", x=[], y=[], h=[], v=[], name=[], color=[], view=[], h_axis=[],
+                        v_axis=[])
+        r = f.scatter("x", "y", source=pts, color="color", size=7)
+        f.add_tools(HoverTool(renderers=[r], tooltips=[("", "@name (@view view)"), ("", "@h_axis: @h{0.0} mm"),
+                                                       ("", "@v_axis: @v{0.0} mm")]))
         labels = self._add(f"castor.{c}.labels", x=[], y=[], text=[])
         f.text("x", "y", text="text", source=labels, text_font_size="9pt", text_color="#333333")
         scale = self._add(f"castor.{c}.scale", x=[], y=[])
@@ -489,32 +490,35 @@ class Plots:
         offset = {"front": (0.0, 0.0), "top": (0.0, y_front[1] + gap - y_top[0]),
                   "side": (x_front[1] + gap - x_side[0], 0.0)}
         labels = {"x": [], "y": [], "text": []}
+        points = {k: [] for k in ("x", "y", "h", "v", "name", "color", "view", "h_axis", "v_axis")}
+        rims, floors = {"x": [], "y": []}, {"x": [], "y": []}
+        lines = {k: [] for k in ("xs", "ys", "color", "width", "dash")}
+        segments = (("D", "F", DESIGN, 4, "solid"), ("F", "A", "#333333", 3, "solid"),
+                    ("D", "G_axis", DESIGN, 1, "dashdot"))
         for view, (H, V) in coords.items():
             dx, dy = offset[view]
             X = lambda p: H(p) + dx                       # noqa: E731, B023 (this view's offsets)
             Y = lambda p: V(p) + dy                       # noqa: E731, B023
-            self._set(f"castor.{v.name}.{view}", {"x": [X(P[n]) for n in names], "y": [Y(P[n]) for n in names],
-                                                  "h": [H(P[n]) for n in names], "v": [V(P[n]) for n in names],
-                                                  "name": list(shown),
-                                                  "color": ["black", "black", "black", ACCENT, DESIGN]})
-            self._set(f"castor.{v.name}.{view}.rim", {"x": H(rim) + dx, "y": V(rim) + dy})   # arrays: binary
-            segments = (("D", "F", DESIGN, 4, "solid"), ("F", "A", "#333333", 3, "solid"),
-                        ("D", "G_axis", DESIGN, 1, "dashdot"))
-            self._set(f"castor.{v.name}.{view}.lines",
-                      {"xs": [[X(P[a]), X(P[b])] for a, b, *_ in segments],
-                       "ys": [[Y(P[a]), Y(P[b])] for a, b, *_ in segments],
-                       "color": [s[2] for s in segments], "width": [s[3] for s in segments],
-                       "dash": [s[4] for s in segments]})
-            if view == "top":
-                self._set(f"castor.{v.name}.top.floor", {"x": [], "y": []})
-            else:
+            for n, text, color in zip(names, shown, ("black", "black", "black", ACCENT, DESIGN)):
+                for k, value in zip(points, (X(P[n]), Y(P[n]), H(P[n]), V(P[n]), text, color, view, *VIEWS[view])):
+                    points[k].append(value)
+            rims["x"] += [H(rim) + dx, [math.nan]]                # the views' rims as one line, NaN between
+            rims["y"] += [V(rim) + dy, [math.nan]]
+            for a, b, color, width, dash in segments:
+                for k, value in zip(lines, ([X(P[a]), X(P[b])], [Y(P[a]), Y(P[b])], color, width, dash)):
+                    lines[k].append(value)
+            if view != "top":
                 lo, hi = (x_front if view == "front" else x_side)
-                self._set(f"castor.{v.name}.{view}.floor",
-                          {"x": [lo - 30 + dx, hi + 30 + dx], "y": [-v.floor + dy] * 2})
+                floors["x"] += [lo - 30 + dx, hi + 30 + dx, math.nan]
+                floors["y"] += [-v.floor + dy] * 2 + [math.nan]
             top_y = {"front": y_front[1], "side": y_front[1], "top": y_top[1] + offset["top"][1]}[view]
             labels["x"].append({"front": x_front[0], "side": x_side[0] + offset["side"][0], "top": x_top[0]}[view])
             labels["y"].append(top_y + 12)
             labels["text"].append(view)
+        self._set(f"castor.{v.name}.points", points)
+        self._set(f"castor.{v.name}.rims", {k: np.concatenate(parts) for k, parts in rims.items()})
+        self._set(f"castor.{v.name}.floors", {k: np.array(parts) for k, parts in floors.items()})
+        self._set(f"castor.{v.name}.lines", lines)
         self._set(f"castor.{v.name}.labels", labels)
         y0 = -v.floor - 40
         self._set(f"castor.{v.name}.scale", {"x": [x_front[0], x_front[0] + 100], "y": [y0, y0]})

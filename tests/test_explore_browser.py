@@ -255,7 +255,8 @@ def _cpu(processes) -> float:
 
 def test_explore_update_time_median_of_20_moves(page, server, capsys):
     """A slider move redraws every figure (one held change; the page's update counter) within the time
-    printed here: the median of 20 moves on a warm cache, measured in the browser from the move to the
+    printed here: the median of 20 moves on a warm cache, each to a value not seen before (so that no
+    cached result of the page's flatters it), measured in the browser from the move to the
     second animation frame after the redraw; with the CPU time per move of the server and of the
     browser (its processes), which a loaded machine does not inflate as it does the wall time."""
     browser = [p for p in psutil.process_iter(["cmdline"])

@@ -204,4 +204,91 @@ def test_explore_controls_handle_a_move_as_it_arrives():
     assert page.widgets
     for key, widget in page.widgets.items():
         assert widget._slider._debounce == 0 and widget._value_edit._debounce == 0, key
+        for part in (widget._slider, widget._value_edit):
+            assert part._change_coroutine.func.__name__ == "_after_reply", key
+            assert {"value", "value_throttled"} <= set(part._busy__ignore), key
     assert pn.widgets.FloatSlider(start=0, end=1)._debounce == 50
+    assert "value" not in pn.widgets.FloatSlider(start=0, end=1)._busy__ignore
+
+
+def test_explore_potentials_reused_only_while_their_inputs_stay():
+    """A castor's potential depends on its own geometry, masses and load share alone
+    (static.potential_inputs): on a two-castor chair a move of f1 recomputes f1's and reuses f2's (the same
+    object), and what is reused equals a fresh computation; a value outside the inputs leaves it equal."""
+    chair = builtin("four_wheel").with_(**{"f1.phi_x": 0.04, "f2.phi_x": -0.03})
+    inputs = static.potential_inputs(chair, "f2")
+    assert 0 < len(inputs) < len(chair.to_vector())
+    deltas = {"f1": 0.1, "f2": -0.1}
+    before = library.potentials(chair, deltas)
+    moved = chair.with_(**{"f1.phi_x": 0.05})
+    after = library.potentials(moved, deltas)
+    assert after["f2"] is before["f2"] and after["f1"] is not before["f1"]
+    fresh = static.potential(moved, after["f2"]["delta"], "f2")["V"].ravel()
+    assert np.array_equal(after["f2"]["V"], fresh - after["f2"]["orientation"].V_pref)
+    assert static.preferred_orientation(moved, delta_run=-0.1, castor="f2") == after["f2"]["orientation"]
+    p, q = np.asarray(chair.to_vector()), np.asarray(moved.to_vector())
+    assert not np.array_equal(p, q) and np.array_equal(p[list(inputs)], q[list(inputs)])
+    # f1's own cant is among f1's inputs: the potential changed
+    assert not np.allclose(after["f1"]["V"], before["f1"]["V"])
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")
+def test_explore_sends_only_changed_columns():
+    """A source whose columns keep their lengths is sent the columns that changed alone (the curvatures of
+    a curve are not sent again); a change of length sends them all; equal data send nothing."""
+    pytest.importorskip("bokeh", reason="the explorer's extra (pip install '.[explore]')")
+    from bokeh.document import Document
+    from bokeh.layouts import column
+
+    from castor_casadi.explore.plots import Plots
+    plots = Plots(("f1",))
+    doc = Document()
+    doc.add_root(column(*plots.figures.values()))
+    events = []
+    doc.on_change(lambda event: events.append(event))
+    k = np.linspace(-1, 1, 5)
+    plots._set("b_P.hard", {"kappa": k, "b_P": k ** 2})
+    plots._set("b_P.hard", {"kappa": k, "b_P": k ** 3})
+    plots._set("b_P.hard", {"kappa": k, "b_P": k ** 3})
+    plots._set("b_P.hard", {"kappa": k[:3], "b_P": k[:3]})
+    mine = [e for e in events if getattr(e, "model", None) is plots.sources["b_P.hard"]]
+    cols = [getattr(e, "cols", None) for e in mine]
+    assert len(mine) == 3 and cols[1] == ["b_P"] and cols[0] is None and cols[2] is None
+    assert np.array_equal(plots.sources["b_P.hard"].data["kappa"], k[:3])
+    # a curve of one point is drawn as its marker, a longer one is not
+    assert len(plots.sources["b_P.hard.single"].data["kappa"]) == 0
+    plots._set("b_P.hard", {"kappa": k[:1], "b_P": k[:1]})
+    assert list(plots.sources["b_P.hard.single"].data["kappa"]) == [k[0]]
+
+
+def test_explore_handles_a_change_once_the_reply_is_out():
+    """explore.app._after_reply: a change is handled once no message is being written to the browser (the
+    connection's write lock free); with the lock held it waits, then handles the change once."""
+    pytest.importorskip("panel", reason="the explorer's extra (pip install '.[explore]')")
+    import asyncio
+    from types import SimpleNamespace
+
+    from tornado.locks import Lock
+
+    from castor_casadi.explore.app import _after_reply
+    handled = []
+
+    async def handle(doc, event_id=None):
+        handled.append(event_id)
+
+    async def run():
+        lock = Lock()
+        conn = SimpleNamespace(_socket=SimpleNamespace(write_lock=lock))
+        doc = SimpleNamespace(session_context=SimpleNamespace(session=SimpleNamespace(
+            _subscribed_connections=[conn])))
+        await lock.acquire()                       # a reply being written
+        task = asyncio.ensure_future(_after_reply(handle, doc, event_id="e1"))
+        for _ in range(5):
+            await asyncio.sleep(0)
+        assert handled == []
+        lock.release()
+        await task
+        assert handled == ["e1"]
+        await _after_reply(handle, SimpleNamespace(session_context=None), event_id="e2")   # no session
+        assert handled == ["e1", "e2"]
+    asyncio.run(run())

@@ -34,7 +34,7 @@ class Settings:
     the stability (the M_P and push-line plots show every floor), the curvature band |1/r| <= kappa_max
     on ``n_kappa`` points (odd: the straight line is one of them), the stability's speeds (m/s, from
     ``v_min`` to ``v_max``) on ``n_speeds`` points while a control moves (and the chair's own speed:
-    each point costs about 1.3 ms of a move's update) and ``n_fine_speeds`` once it rests, and its
+    each point costs 1.5-2 ms of a move's update) and ``n_fine_speeds`` once it rests, and its
     castor tyres (library.TYRES)."""
     surface: str = "hard"
     kappa_max: float = 1.0

@@ -3,7 +3,7 @@
 Layout: the chair (a built-in or an uploaded chair file) and the jobs on top; on the left every control
 (slider and number box, with its message below it); on the right the messages, the straight line's numbers
 and the figures of plots.py. A control's move is applied to the `state.Explorer`, the picture evaluated
-and drawn in one held document change (one message to the browser); 0.3 s after the last move the
+and drawn in one held document change (one message to the browser); 1 s after the last move the
 stability is refined (its second stage). A refused value is said below its control and the control goes
 back to the value in use; the warnings of the design are said below the control that was moved last and
 above the figures. The main job and DESIGN.md run in child processes (jobs.py), polled every 0.25 s,

@@ -184,3 +184,31 @@ def test_cli_rigid_chairs_have_no_compliant_columns():
 def test_cli_bad_input_is_one_line_with_exit_2(extra, message):
     status, text, err = cli(SOFT + extra)
     assert status == 2 and text == "" and len(err.strip().splitlines()) == 1 and message in err
+
+
+def test_cli_tyres_give_the_realistic_tyres_of_the_stability():
+    """`steady --tyres realistic|pneumatic`: the steady state of the chair with stability.tyres' tyres and
+    mounts, on realistic castor masses where the chair's castors have none (a tyre that slips needs
+    them), bit for bit the library's; --set of a compliance overrides the tyre's number; a right and a left
+    turn mirror each other; the default is the chair's own (rigid) castors."""
+    for choice, kind in (("realistic", "solid"), ("pneumatic", "pneumatic")):
+        chair = st.with_realistic_tyres(st.with_castor_masses(builtin("thesis")), kind)
+        status, text, err = cli(["steady", "--tyres", choice, "--curvature", "-0.5,0.5", "--json"])
+        assert status == 0 and err == ""
+        left, right = (json.loads(line) for line in text.splitlines())
+        want = steady.solve(chair, 0.5, 0.8)
+        (c,), (w,) = right["castors"], want.castors
+        assert c["alpha"] == w.alpha and c["y_D"] == w.y_D and right["F_P"] == want.F_P and c["alpha"] < 0
+        assert left["castors"][0]["alpha"] == pytest.approx(-c["alpha"], rel=1e-9, abs=1e-15)
+        assert left["castors"][0]["y_D"] == pytest.approx(-c["y_D"], rel=1e-9, abs=1e-15)
+    stiff = 100 * chair.castors[0].C_alpha
+    status, text, _ = cli(["steady", "--tyres", "realistic", "--set", f"f1.C_alpha={stiff}", "--curvature", "0.5",
+                           "--json"])
+    soft = st.with_realistic_tyres(st.with_castor_masses(builtin("thesis"))).with_(**{"f1.C_alpha": stiff})
+    assert status == 0 and json.loads(text)["castors"][0]["alpha"] == steady.solve(soft, 0.5, 0.8).castors[0].alpha
+    status, text, _ = cli(["steady", "--curvature", "0.5", "--json"])
+    assert status == 0 and "alpha" not in json.loads(text)["castors"][0]
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), pytest.raises(SystemExit) as refused:      # argparse's refusal
+        main(["steady", "--tyres", "soft"])
+    assert refused.value.code == 2 and len(err.getvalue().strip().splitlines()) == 1 and "--tyres" in err.getvalue()

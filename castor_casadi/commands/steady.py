@@ -16,8 +16,8 @@ import numpy as np  # noqa: E402 (after the BLAS thread setting)
 from ..steady import BRANCHES, SWIVEL_MODELS
 from ..steady.checks import flag_counts
 from . import HELP
-from .common import (add_chair_option, add_design_options, design_of_args, dumps, parse_assignments,
-                     parse_curvatures)
+from .common import (add_chair_option, add_design_options, chair_from_args, design_of_args, dumps,
+                     parse_assignments, parse_curvatures)
 
 #: the most points one `steady` run solves (a sweep's arrays and its output stay well within memory)
 MAX_POINTS = 10 ** 6
@@ -45,7 +45,36 @@ def add_parser(sub):
                    help="swivel-moment row of every castor: multibody (default) or the thesis's Eq. 23")
     p.add_argument("--threads", type=int, default=None,
                    help="cores for a sweep (default: all this process may use)")
+    p.add_argument("--tyres", choices=TYRES, default="chair",
+                   help="chair: the chair's own castor tyres and mounts (the built-ins': rigid, no slip; "
+                        "default); realistic: solid castor tyres that slip and sprung stem mounts, pneumatic: "
+                        "the same with pneumatic tyres (castor_casadi.stability.tyres, docs/stability.md), on "
+                        "castors with the chair's own masses, or realistic ones (0.5 kg fork, 0.3 kg wheel) "
+                        "where all are massless (a tyre that slips needs them); each castor's slip angle alpha "
+                        "and mount slide y_D are then reported. --set of C_alpha, sigma_r, k_lat, c_lat "
+                        "overrides the tyres' numbers")
     return p
+
+
+#: --tyres: the kind of castor_casadi.stability.tyres each choice gives (None: the chair's own)
+TYRES = {"chair": None, "realistic": "solid", "pneumatic": "pneumatic"}
+
+
+def design_of(args):
+    """The design of the options (commands.common.design_of_args), its castors given the tyres and mounts
+    of --tyres, and masses where they have none (before the --set of their compliances, which override
+    them)."""
+    kind = TYRES[args.tyres]
+    if kind is None:
+        return design_of_args(args)
+    from ..stability.masses import MASS_KEYS, with_castor_masses
+    from ..stability.tyres import with_realistic_tyres
+
+    def tyred(chair):
+        if not any(getattr(c, k) for c in chair.castors for k in MASS_KEYS):
+            chair = with_castor_masses(chair)
+        return with_realistic_tyres(chair, kind)
+    return chair_from_args(args, then=tyred)
 
 
 def _r_turn_given(args) -> bool:
@@ -83,7 +112,7 @@ def _summary(flags) -> None:
 def run(args) -> int:
     from .. import steady
     from ..steady.table import CHUNK_ROWS, json_template, presentation
-    t = steady.target(design_of_args(args))                 # the library routes the chair
+    t = steady.target(design_of(args))                      # the library routes the chair
     kappa = _curvatures(args, t.kappa)
     options = dict(branch=args.branch, swivel=args.swivel)
     if kappa.size == 1 and not args.csv:

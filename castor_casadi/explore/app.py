@@ -13,6 +13,7 @@ is one line on the page.
 from __future__ import annotations
 
 import functools
+import gc
 import html
 import io
 import logging
@@ -415,9 +416,25 @@ def page(chair, source: str, surface: str = "hard"):
         return pn.pane.HTML(_message_html([_msg("error", "page", f"the page could not be built: {text}")]))
     doc = curdoc()
     if doc is not None:
-        doc.on_session_destroyed(lambda context: p.close())
+        doc.on_session_destroyed(lambda context: _closed(p))
         bokehjs.install(doc)
+        _settled_heap()
     return p.layout
+
+
+def _settled_heap() -> None:
+    """The server's objects as they are once a page is built (the page's models, the libraries, the
+    compiled kernels) moved out of the garbage collector's sight (`gc.freeze`): a full collection then
+    looks at what a move made, not at the whole server, which was one pause of 60-120 ms every 10-20
+    moves. A closed page's objects go back to it (`_closed`)."""
+    gc.collect()
+    gc.freeze()
+
+
+def _closed(p) -> None:
+    p.close()
+    gc.unfreeze()                 # the closed page's objects collectable again; the rest frozen anew later
+
 
 
 def serve(chair, source: str, port: int, show: bool, surface: str = "hard") -> int:

@@ -292,3 +292,30 @@ def test_explore_handles_a_change_once_the_reply_is_out():
         await _after_reply(handle, SimpleNamespace(session_context=None), event_id="e2")   # no session
         assert handled == ["e1", "e2"]
     asyncio.run(run())
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")
+def test_explore_page_freezes_the_heap_and_its_close_unfreezes_it():
+    """Once a page is built the server's objects are out of the garbage collector's sight (gc.freeze: no
+    full collection of the whole server every 10-20 moves, docs/explore.md); the page's session ending
+    gives them back (gc.unfreeze)."""
+    pytest.importorskip("panel", reason="the explorer's extra (pip install '.[explore]')")
+    import gc
+
+    from bokeh.document import Document
+    from bokeh.io import curdoc
+
+    from castor_casadi.explore import app
+    from bokeh.io.doc import set_curdoc
+    doc, before = Document(), curdoc()
+    try:
+        set_curdoc(doc)
+        gc.unfreeze()
+        layout = app.page(builtin("thesis"), "built-in")
+        assert layout is not None and gc.get_freeze_count() > 0
+        (destroyed,) = doc.session_destroyed_callbacks
+        destroyed(None)
+        assert gc.get_freeze_count() == 0
+    finally:
+        gc.unfreeze()
+        set_curdoc(before)

@@ -436,7 +436,6 @@ def _closed(p) -> None:
     gc.unfreeze()                 # the closed page's objects collectable again; the rest frozen anew later
 
 
-
 def serve(chair, source: str, port: int, show: bool, surface: str = "hard") -> int:
     """Serve the explorer at http://127.0.0.1:PORT/ until Ctrl-C (KeyboardInterrupt, the command line's
     exit status 130)."""

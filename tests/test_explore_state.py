@@ -218,18 +218,21 @@ def test_explore_potentials_reused_only_while_their_inputs_stay():
     chair = builtin("four_wheel").with_(**{"f1.phi_x": 0.04, "f2.phi_x": -0.03})
     inputs = static.potential_inputs(chair, "f2")
     assert 0 < len(inputs) < len(chair.to_vector())
-    deltas = {"f1": 0.1, "f2": -0.1}
-    before = library.potentials(chair, deltas)
-    moved = chair.with_(**{"f1.phi_x": 0.05})
-    after = library.potentials(moved, deltas)
+    e = Explorer(chair)
+    before = e.picture().potentials
+    e.set("f1.phi_x", 3.0)
+    pic = e.picture()
+    after, moved = pic.potentials, pic.chair
     assert after["f2"] is before["f2"] and after["f1"] is not before["f1"]
+    delta = {c.name: c.delta for c in pic.straight["hard"].castors}["f2"]
+    assert after["f2"]["orientation"] == static.preferred_orientation(moved, delta_run=delta, castor="f2")
     fresh = static.potential(moved, after["f2"]["delta"], "f2")["V"].ravel()
     assert np.array_equal(after["f2"]["V"], fresh - after["f2"]["orientation"].V_pref)
-    assert static.preferred_orientation(moved, delta_run=-0.1, castor="f2") == after["f2"]["orientation"]
     p, q = np.asarray(chair.to_vector()), np.asarray(moved.to_vector())
     assert not np.array_equal(p, q) and np.array_equal(p[list(inputs)], q[list(inputs)])
-    # f1's own cant is among f1's inputs: the potential changed
-    assert not np.allclose(after["f1"]["V"], before["f1"]["V"])
+    assert library.potential_key(chair, "f2") == library.potential_key(moved, "f2")
+    assert library.potential_key(chair, "f1") != library.potential_key(moved, "f1")
+    assert not np.allclose(after["f1"]["V"], before["f1"]["V"])      # f1's own cant: its potential changed
 
 
 @pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")

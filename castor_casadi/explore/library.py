@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import functools
 import math
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -125,30 +124,26 @@ def castor_views(chair, deltas: dict) -> list[CastorView]:
 
 # --- statics of a swivel turn ------------------------------------------------------------------------------
 def potentials(chair, deltas: dict, n: int = 181) -> dict:
-    """castor -> {"delta" (rad, a full turn), "V" (J, relative to the preferred orientation's),
-    "orientation" (static.StaticOrientation: preferred angle, barrier to ``deltas[name]``)}. Shares mode
-    only (static.model_of says why otherwise). A castor's result is reused while the values it depends on
-    (static.potential_inputs: its own geometry, masses and load share) and its running angle stay the
-    same: a move of one castor recomputes that castor's alone."""
+    """castor -> `potential` at its running angle ``deltas[name]``. Shares mode only (static.model_of says
+    why otherwise)."""
+    return {c.name: potential(chair, c.name, deltas[c.name], n) for c in chair.castors}
+
+
+def potential(chair, castor: str, delta_run: float, n: int = 181) -> dict:
+    """{"delta" (rad, a full turn on ``n`` points), "V" (J, relative to the preferred orientation's),
+    "orientation" (static.StaticOrientation: preferred angle, barrier to ``delta_run``)} of one castor."""
+    grid = np.linspace(-math.pi, math.pi, n)
+    s = static.preferred_orientation(chair, delta_run=delta_run, castor=castor)
+    V = static.potential(chair, grid, castor)["V"].ravel() - s.V_pref
+    return {"delta": grid, "V": V, "orientation": s}
+
+
+def potential_key(chair, castor: str) -> tuple:
+    """What a castor's `potential` depends on besides its running angle: the chair's structure and the
+    values of static.potential_inputs (its own geometry, masses and load share). Equal keys, equal
+    potentials: a move of one castor leaves the others' keys as they were."""
     p = np.asarray(chair.to_vector(), float)
-    out = {}
-    for c in chair.castors:
-        key = (chair.structure, c.name, p[list(static.potential_inputs(chair, c.name))].tobytes(),
-               float(deltas[c.name]), n)
-        if key not in _POTENTIALS:
-            grid = np.linspace(-math.pi, math.pi, n)
-            s = static.preferred_orientation(chair, delta_run=deltas[c.name], castor=c.name)
-            V = static.potential(chair, grid, c.name)["V"].ravel() - s.V_pref
-            _POTENTIALS[key] = {"delta": grid, "V": V, "orientation": s}
-            while len(_POTENTIALS) > 64:
-                _POTENTIALS.popitem(last=False)
-        _POTENTIALS.move_to_end(key)
-        out[c.name] = _POTENTIALS[key]
-    return out
-
-
-#: the castors' potentials by what they depend on (`potentials`), the 64 latest
-_POTENTIALS: OrderedDict = OrderedDict()
+    return chair.structure, castor, p[list(static.potential_inputs(chair, castor))].tobytes()
 
 
 # --- hands-off stability -------------------------------------------------------------------------------------

@@ -5,7 +5,8 @@
 curvature band on every floor for the design and its reference chair, the straight line's state on the
 chosen floor (the castors' running swivel angles for the drawings), the swivel potentials, the hands-off
 stability over speed; every failure or plausibility flag becomes a `Message`, never an exception. The
-reference chair's results are cached (they change only with what the reference shares with the design).
+reference chair's results are cached (they change only with what the reference shares with the design),
+and so is each castor's swivel potential (it changes only with what that castor's depends on).
 """
 from __future__ import annotations
 
@@ -185,7 +186,9 @@ class Explorer:
                                                           f"has no steady state on the {s.surface} floor"))
         views = library.castor_views(chair, deltas)
         try:
-            potentials = library.potentials(chair, deltas)
+            potentials = {c.name: self._cached(("potential", library.potential_key(chair, c.name), deltas[c.name]),
+                                               lambda c=c: library.potential(chair, c.name, deltas[c.name]))
+                          for c in chair.castors}     # a castor's reused while what it depends on stays
         except EXPECTED as exc:
             potentials = None
             messages.append(Message("warning", "statics", f"swivel potential not shown: {exc}"))

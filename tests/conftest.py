@@ -43,3 +43,15 @@ def random_design(rng, masses=True, **fixed) -> Parameters:
                       I_f2=rng.uniform(1e-4, 5e-3), I_f3=rng.uniform(1e-4, 5e-3))
     values.update(fixed)
     return Parameters.table_ii(**values)
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The figures the tests measured (their user property "measured", e.g. the explorer's update time),
+    in the run's summary: under xdist (the README's test command) a test's own output does not reach the
+    terminal, its report's properties do."""
+    lines = [value for report in terminalreporter.stats.get("passed", ())
+             for name, value in getattr(report, "user_properties", ()) if name == "measured"]
+    if lines:
+        terminalreporter.section("measured")
+        for line in lines:
+            terminalreporter.write_line(line)

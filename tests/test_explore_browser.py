@@ -187,10 +187,13 @@ def _compare(plotted, points):
     return kappa
 
 
-def _report(capsys, text):
-    """A line on the terminal, also under pytest -q (the measured figures of the run)."""
+def _report(capsys, text, record=None):
+    """A line on the terminal, also under pytest -q (the measured figures of the run); ``record`` (the
+    record_property fixture): also in the run's summary, which xdist's workers report to (conftest.py)."""
     with capsys.disabled():
         print(f"\n{text}")
+    if record is not None:
+        record("measured", text)
 
 
 # --- the tests, in order ------------------------------------------------------------------------------------
@@ -253,7 +256,7 @@ def _cpu(processes) -> float:
     return total
 
 
-def test_explore_update_time_median_of_20_moves(page, server, capsys):
+def test_explore_update_time_median_of_20_moves(page, server, capsys, record_property):
     """A slider move redraws every figure (one held change; the page's update counter) within the time
     printed here: the median of 20 moves on a warm cache, each to a value not seen before (so that no
     cached result of the page's flatters it), measured in the browser from the move to the
@@ -287,7 +290,7 @@ def test_explore_update_time_median_of_20_moves(page, server, capsys):
     median = statistics.median(times)
     _report(capsys, f"explore_update_ms (median of {len(times)} slider moves, browser to redrawn): {median:.1f} ms "
                      f"(min {min(times):.1f}, max {max(times):.1f}); CPU per move: server {server_cpu:.1f} ms, "
-                     f"browser {browser_cpu:.1f} ms; load average {os.getloadavg()[0]:.1f}")
+                     f"browser {browser_cpu:.1f} ms; load average {os.getloadavg()[0]:.1f}", record_property)
     assert len(times) == 20 and all(t > 0 for t in times) and browser and server_cpu > 0
     # the page's fixes to BokehJS took (castor_casadi/explore/bokehjs.py: a quarter or more of the browser's CPU)
     from castor_casadi.explore.bokehjs import FIXES

@@ -1,5 +1,9 @@
+import contextlib
+import fcntl
 import os
 import re
+import tempfile
+import time
 from pathlib import Path
 
 import casadi as ca
@@ -55,3 +59,77 @@ def pytest_terminal_summary(terminalreporter):
         terminalreporter.section("measured")
         for line in lines:
             terminalreporter.write_line(line)
+
+
+# --- a measurement with the machine to itself ---------------------------------------------------------------
+# Under xdist (the README's test command: a worker per core) a test that measures wall time (the explorer's
+# update time) shares the cores with the other workers' tests. `machine_alone()` gives it the machine for
+# the seconds it measures: every test call and fixture set-up of every worker holds a shared lock on the
+# run's lock file (LOCK); the measurement takes it exclusively, after closing a gate (GATE) that keeps the
+# other workers from starting anything new meanwhile (else a worker that runs test after test would hold
+# the shared lock for ever). It waits for what is running to end, at most ALONE_WAIT s (then it measures
+# beside it, and says so). Without xdist nothing else runs: no lock.
+ALONE_WAIT = 120.0
+_FDS: dict = {}
+_DEPTH = [0]
+
+
+def _lock_fd(kind: str):
+    uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if uid is None:
+        return None
+    if kind not in _FDS:
+        path = os.path.join(tempfile.gettempdir(), f"castor-casadi-tests-{uid}.{kind}")
+        _FDS[kind] = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
+    return _FDS[kind]
+
+
+@contextlib.contextmanager
+def _shared():
+    lock, gate = _lock_fd("lock"), _lock_fd("gate")
+    if lock is None or _DEPTH[0]:                 # no xdist, or already held (a fixture set up by a test)
+        yield
+        return
+    fcntl.flock(gate, fcntl.LOCK_SH)              # not while a measurement holds the gate
+    fcntl.flock(gate, fcntl.LOCK_UN)
+    fcntl.flock(lock, fcntl.LOCK_SH)
+    _DEPTH[0] += 1
+    try:
+        yield
+    finally:
+        _DEPTH[0] -= 1
+        fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+@contextlib.contextmanager
+def machine_alone():
+    """The other workers' tests paused around the block (see above); yields whether it got the machine."""
+    lock, gate = _lock_fd("lock"), _lock_fd("gate")
+    if lock is None:
+        yield True
+        return
+    fcntl.flock(gate, fcntl.LOCK_EX)
+    alone, end = False, time.monotonic() + ALONE_WAIT
+    try:
+        while not alone and time.monotonic() < end:          # this worker's own shared lock is converted
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                alone = True
+            except BlockingIOError:
+                time.sleep(0.05)
+        yield alone
+    finally:
+        fcntl.flock(lock, fcntl.LOCK_SH)                  # back to the test call's shared lock
+        fcntl.flock(gate, fcntl.LOCK_UN)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    with _shared():
+        yield
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_fixture_setup(fixturedef, request):
+    with _shared():
+        yield

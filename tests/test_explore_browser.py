@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import psutil
 import pytest
+from conftest import machine_alone
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -264,33 +265,35 @@ def test_explore_update_time_median_of_20_moves(page, server, capsys, record_pro
     browser (its processes), which a loaded machine does not inflate as it does the wall time."""
     browser = [p for p in psutil.process_iter(["cmdline"])
                if page.profile in " ".join(p.info["cmdline"] or [])]
-    cpu = (_cpu([psutil.Process(server.process.pid)]), _cpu(browser))
-    times = page.evaluate("""async () => {
-      const slider = castor.control('f1.phi_x').children[1], stamp = castor.named('explore.stamp');
-      const frame = () => new Promise(r => requestAnimationFrame(() => r()));
-      const out = [];
-      for (let i = 0; i < 22; i++) {
-        const before = stamp.data.n[0];
-        // the update's counter changes after every figure's data in the move's one document change: its
-        // change signal fires as the browser applies it (polling it at animation frames adds up to a frame)
-        const changed = new Promise((resolve, reject) => {
-          const timer = setTimeout(() => reject(new Error('no redraw within 30 s of move ' + i)), 30000);
-          const on = () => { if (stamp.data.n[0] !== before) { stamp.change.disconnect(on); clearTimeout(timer);
-                                                                resolve(); } };
-          stamp.change.connect(on); });
-        const t0 = performance.now();
-        slider.value = 0.2 + 0.05 * i;
-        await changed; await frame(); await frame();
-        out.push(performance.now() - t0);
-      }
-      return out.slice(2);
-    }""")
-    server_cpu, browser_cpu = (1000 * (b - a) / 22 for a, b in zip(cpu, (_cpu([psutil.Process(server.process.pid)]),
-                                                                         _cpu(browser))))
+    with machine_alone() as alone:               # the other workers' tests paused meanwhile (conftest.py)
+        cpu = (_cpu([psutil.Process(server.process.pid)]), _cpu(browser))
+        times = page.evaluate("""async () => {
+          const slider = castor.control('f1.phi_x').children[1], stamp = castor.named('explore.stamp');
+          const frame = () => new Promise(r => requestAnimationFrame(() => r()));
+          const out = [];
+          for (let i = 0; i < 22; i++) {
+            const before = stamp.data.n[0];
+            // the update's counter changes after every figure's data in the move's one document change: its
+            // change signal fires as the browser applies it (polling it at animation frames adds up to a frame)
+            const changed = new Promise((resolve, reject) => {
+              const timer = setTimeout(() => reject(new Error('no redraw within 30 s of move ' + i)), 30000);
+              const on = () => { if (stamp.data.n[0] !== before) { stamp.change.disconnect(on); clearTimeout(timer);
+                                                                    resolve(); } };
+              stamp.change.connect(on); });
+            const t0 = performance.now();
+            slider.value = 0.2 + 0.05 * i;
+            await changed; await frame(); await frame();
+            out.push(performance.now() - t0);
+          }
+          return out.slice(2);
+        }""")
+        server_cpu, browser_cpu = (1000 * (b - a) / 22 for a, b in zip(cpu, (_cpu([psutil.Process(server.process.pid)]),
+                                                                             _cpu(browser))))
     median = statistics.median(times)
     _report(capsys, f"explore_update_ms (median of {len(times)} slider moves, browser to redrawn): {median:.1f} ms "
                      f"(min {min(times):.1f}, max {max(times):.1f}); CPU per move: server {server_cpu:.1f} ms, "
-                     f"browser {browser_cpu:.1f} ms; load average {os.getloadavg()[0]:.1f}", record_property)
+                     f"browser {browser_cpu:.1f} ms; load average {os.getloadavg()[0]:.1f}"
+                     f"{'' if alone else '; measured beside other tests (they did not pause)'}", record_property)
     assert len(times) == 20 and all(t > 0 for t in times) and browser and server_cpu > 0
     # the page's fixes to BokehJS took (castor_casadi/explore/bokehjs.py: a quarter or more of the browser's CPU)
     from castor_casadi.explore.bokehjs import FIXES

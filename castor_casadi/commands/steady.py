@@ -67,14 +67,9 @@ def design_of(args):
     kind = TYRES[args.tyres]
     if kind is None:
         return design_of_args(args)
-    from ..stability.masses import MASS_KEYS, with_castor_masses
+    from ..stability.masses import own_or_realistic_masses
     from ..stability.tyres import with_realistic_tyres
-
-    def tyred(chair):
-        if not any(getattr(c, k) for c in chair.castors for k in MASS_KEYS):
-            chair = with_castor_masses(chair)
-        return with_realistic_tyres(chair, kind)
-    return chair_from_args(args, then=tyred)
+    return chair_from_args(args, then=lambda chair: with_realistic_tyres(own_or_realistic_masses(chair), kind))
 
 
 def _r_turn_given(args) -> bool:

@@ -35,9 +35,6 @@ from ..stability.flutter import flutter_speeds
 from ..stability.tyres import TYRE_KINDS, TYRE_KEYS, with_realistic_tyres
 from ..steady.checks import FLAGS
 
-#: the chair's castor masses are used for the hands-off stability when any is given; a chair whose
-#: castors are all massless (the thesis's model) gets realistic ones (castor_casadi.stability.masses)
-MASS_KEYS = stability.masses.MASS_KEYS
 #: the castor tyres of the stability: the chair's own ("rigid" when it has none: rolling without slip),
 #: or realistic tyres, mounts and bearing damping of a kind (castor_casadi.stability.tyres)
 TYRES = ("chair",) + tuple(TYRE_KINDS)
@@ -154,10 +151,9 @@ def stability_chair(chair, tyres: str = "chair") -> tuple:
     realistic ones of a kind (castor_casadi.stability.tyres)."""
     if tyres not in TYRES:
         raise ValueError(f"tyres {tyres!r}; allowed: {', '.join(TYRES)}")
-    if any(getattr(c, k) != 0.0 for c in chair.castors for k in MASS_KEYS):
-        ch, text = chair, "the chair's own castor masses"
-    else:
-        ch, text = stability.with_castor_masses(chair), "realistic castor masses (0.5 kg fork, 0.3 kg wheel)"
+    ch = stability.masses.own_or_realistic_masses(chair)
+    text = ("the chair's own castor masses" if ch is chair else
+            "realistic castor masses (0.5 kg fork, 0.3 kg wheel)")
     if tyres != "chair":
         return with_realistic_tyres(ch, tyres), f"{text}, realistic {tyres} tyres and mounts"
     compliant = any(getattr(c, k, None) not in (None, 0.0, math.inf) for c in chair.castors for k in TYRE_KEYS

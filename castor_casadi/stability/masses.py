@@ -40,3 +40,10 @@ def with_castor_masses(chair, scale: float = 1.0):
         changes |= {f"{c.name}.{k}": v for k, v in castor_masses(c.r_w, c.L_df, scale).items()}
     return chair.with_(**changes)
 
+
+def own_or_realistic_masses(chair):
+    """``chair`` as it is where any castor has a mass or an inertia, else with realistic castor masses
+    (`with_castor_masses`): the explorer's stability and `steady --tyres` (a tyre that slips needs them)."""
+    if any(getattr(c, k) != 0.0 for c in chair.castors for k in MASS_KEYS):
+        return chair
+    return with_castor_masses(chair)

@@ -95,33 +95,22 @@ def cached(name: str, build) -> ca.Function:
 
 def _load(name: str) -> ca.Function | None:
     try:
-        index = index_path(name)
-        if not index.parent.is_dir():
-            return None
-        root = private_dir(index.parent.parent)  # the cache folder's rules hold for loads by index too:
-        index = private_dir(root / "functions") / index.name    # UnsafeCache (-> build, compiled() says why)
-        data = read_checked(index)
-        if data is None:
-            return None
-        entry = json.loads(data)
-        if Path(entry["library"]).name != entry["library"]:
+        entry, root = _read_entry(name)          # the cache folder's rules hold for loads by index too
+        if entry is None or Path(entry["library"]).name != entry["library"]:
             return None
         opts = {"is_diff_in": entry["is_diff_in"]} if not all(entry["is_diff_in"]) else {}
         return load_verified(root / entry["library"], lambda path: ca.external(name, path, opts))
     except (UnsafeCache, OSError, ValueError, KeyError, TypeError, RuntimeError):
-        return None                              # build and compile as without the index
+        return None                              # build and compile as without the index (compiled() says why)
 
 
 def _remember(name: str, source: ca.Function) -> None:
     try:
         library = backend.library_path(source)
-        index = index_path(name)
-        index = private_dir(index.parent) / index.name
-        entry = {"library": library.name, "is_diff_in": [bool(d) for d in source.is_diff_in()],
-                 "model_version": model_version()}
-        write_private(index, (json.dumps(entry) + "\n").encode())
     except (UnsafeCache, OSError):
-        pass                                     # the index only saves time; without it we rebuild
+        return                                   # the index only saves time; without it we rebuild
+    _write_entry(name, {"library": library.name, "is_diff_in": [bool(d) for d in source.is_diff_in()],
+                        "model_version": model_version()})
 
 
 # --- sets of Functions with the data that describes them (the simulator's kernels) -------------------------
@@ -191,18 +180,34 @@ def cached_set(name: str, build) -> FunctionSet:
     return found
 
 
-def _load_set(name: str) -> FunctionSet | None:
+def _read_entry(name: str) -> tuple:
+    """(the index entry ``name`` an earlier process wrote, the cache folder's real path) under the folder's
+    rules (private_dir: UnsafeCache is raised for a folder others could change), or (None, None)."""
+    index = index_path(name)
+    if not index.parent.is_dir():
+        return None, None
+    root = private_dir(index.parent.parent)
+    data = read_checked(private_dir(root / index.parent.name) / index.name)
+    return (None, None) if data is None else (json.loads(data), root)
+
+
+def _write_entry(name: str, entry: dict) -> None:
+    """Write the index entry ``name`` (owner-only, whole); a refused or failing write is skipped: the index
+    only saves time, without it the next process rebuilds."""
     try:
         index = index_path(name)
-        if not index.parent.is_dir():
+        root = private_dir(index.parent.parent)
+        write_private(private_dir(root / index.parent.name) / index.name, (json.dumps(entry) + "\n").encode())
+    except (UnsafeCache, OSError):
+        pass
+
+
+def _load_set(name: str) -> FunctionSet | None:
+    try:
+        entry, root = _read_entry(name)
+        if entry is None:
             return None
-        private_dir(index.parent.parent)         # the cache folder's rules, as for `cached`
-        private_dir(index.parent)
-        data = read_checked(index)
-        if data is None:
-            return None
-        entry = json.loads(data)
-        library = index.parent.parent / entry["library"]
+        library = root / entry["library"]
         if Path(entry["library"]).name != entry["library"] or entry.get("set") != name:
             return None
 
@@ -218,15 +223,10 @@ def _load_set(name: str) -> FunctionSet | None:
 
 
 def _remember_set(name: str, built: FunctionSet, library: Path) -> None:
-    try:
-        index = index_path(name)
-        private_dir(index.parent)
-        entry = {"set": name, "library": library.name, "model_version": model_version(), "meta": built.meta,
-                 "cold": list(built.cold),
-                 "functions": {k: [f.name(), [bool(d) for d in f.is_diff_in()]] for k, f in built.functions.items()}}
-        write_private(index, (json.dumps(entry) + "\n").encode())
-    except (UnsafeCache, OSError):
-        pass                                     # the index only saves time; without it we rebuild
+    _write_entry(name, {"set": name, "library": library.name, "model_version": model_version(), "meta": built.meta,
+                        "cold": list(built.cold),
+                        "functions": {k: [f.name(), [bool(d) for d in f.is_diff_in()]]
+                                      for k, f in built.functions.items()}})
 
 
 # --- sets kept as CasADi's serialised expression graphs, not compiled --------------------------------------
@@ -260,15 +260,8 @@ def _graph_index(name: str) -> Path:
 
 def _load_graphs(name: str) -> FunctionSet | None:
     try:
-        index = _graph_index(name)
-        if not index.parent.is_dir():
-            return None
-        private_dir(index.parent.parent)
-        data = read_checked(private_dir(index.parent) / index.name)
-        if data is None:
-            return None
-        entry = json.loads(data)
-        if entry.get("set") != name or entry.get("model_version") != model_version():
+        entry, _ = _read_entry(f"{name}_graphs")
+        if entry is None or entry.get("set") != name or entry.get("model_version") != model_version():
             return None
         return FunctionSet({k: ca.Function.deserialize(text) for k, text in entry["graphs"].items()}, entry["meta"])
     except (UnsafeCache, OSError, ValueError, KeyError, TypeError, RuntimeError):
@@ -276,12 +269,5 @@ def _load_graphs(name: str) -> FunctionSet | None:
 
 
 def _remember_graphs(name: str, built: FunctionSet) -> None:
-    try:
-        index = _graph_index(name)
-        private_dir(index.parent.parent)
-        index = private_dir(index.parent) / index.name
-        entry = {"set": name, "model_version": model_version(), "meta": built.meta,
-                 "graphs": {k: f.serialize() for k, f in built.functions.items()}}
-        write_private(index, (json.dumps(entry) + "\n").encode())
-    except (UnsafeCache, OSError):
-        pass                                     # the index only saves time; without it we rebuild
+    _write_entry(f"{name}_graphs", {"set": name, "model_version": model_version(), "meta": built.meta,
+                                    "graphs": {k: f.serialize() for k, f in built.functions.items()}})
